@@ -3,12 +3,13 @@
 //!
 //! The front is a priority queue of throats keyed by entry pressure 2γ/r, ties broken by the
 //! lower throat index: throats are ranked once (a bucket pass on the entry pressures' bits,
-//! expected O(M)) and the queue holds their ranks in a 64-ary bit-set hierarchy (O(log₆₄ M) per
-//! operation). Trapping uses the fact that a trapped water cluster is enclosed by gas: the
+//! expected O(M)) into one record per rank, and the queue holds exactly the front throats' ranks
+//! in a 64-ary bit-set hierarchy (invading a pore queues its throats to water and unqueues its
+//! throats to gas). Trapping uses the fact that a trapped water cluster is enclosed by gas: the
 //! non-trapping sequence restricted to untrapped pores *is* the trapping sequence. So the
 //! non-trapping invasion runs first and a union-find pass run backwards from the final state
 //! marks the pores whose water cluster had lost the outlet when they were reached (O(N α(N)), no
-//! search per step).
+//! search per step); the same pass collects the trapped clusters.
 
 use crate::rank_queue::RankQueue;
 use crate::union_find::UnionFind;
@@ -78,154 +79,288 @@ impl Invasion {
     }
 }
 
+/// A throat in rank order: what the invasion needs when the front pops it, in one record.
+#[derive(Debug, Clone, Copy, Default)]
+struct RankedThroat {
+    /// The entry pressure's bit pattern (positive floats order as their bits).
+    key: u64,
+    /// The throat index.
+    throat: u32,
+    /// Its two pores.
+    pores: [u32; 2],
+}
+
+impl RankedThroat {
+    /// The entry pressure 2γ/r [Pa].
+    fn entry_pressure(&self) -> f64 {
+        f64::from_bits(self.key)
+    }
+}
+
 /// Throats sorted by (entry pressure, throat index), and each throat's rank in that order: the
 /// front queue holds ranks, and a popped rank finds its throat in `sorted`.
 ///
 /// Positive floats order as their bits, so the keys are the entry pressures' bit patterns. One
-/// counting pass distributes the throats into about M/4 buckets by the leading bits of
+/// counting pass distributes the throats into about M/2 buckets by the leading bits of
 /// (key − min key), stably (so equal keys stay in throat order), and each bucket — a handful of
-/// throats for any spread of apertures that is not pathological — is finished by a comparison
-/// sort on (key, throat). Expected O(M); a degenerate distribution (all keys in one bucket)
-/// falls back to O(M log M).
-fn ranks(network: &Network) -> (Vec<u32>, Vec<u32>) {
+/// throats for any spread of apertures that is not pathological — is finished by an insertion
+/// sort on the key (a comparison sort above 16). Expected O(M); a degenerate distribution (all
+/// keys in one bucket) falls back to O(M log M).
+#[inline(never)]
+fn ranks(network: &Network) -> (Vec<RankedThroat>, Vec<u32>) {
+    let d = network.data();
     let m = network.throat_count();
-    let keys: Vec<u64> = (0..m).map(|t| network.entry_pressure(t).to_bits()).collect();
-    let (lo, hi) = keys.iter().fold((u64::MAX, 0), |(lo, hi), &k| (lo.min(k), hi.max(k)));
-    let bucket_bits = (m / 4).max(1).ilog2();
+    if m == 0 {
+        return (Vec::new(), Vec::new());
+    }
+    let two_gamma = 2.0 * d.surface_tension;
+    // Eq 40, spelled as `Network::entry_pressure` so the bits agree.
+    let keys: Vec<u64> = d.throat_aperture.iter().map(|&r| (two_gamma / r).to_bits()).collect();
+    let (mut lo, mut hi) = (u64::MAX, 0);
+    for &k in &keys {
+        if k < lo {
+            lo = k;
+        }
+        if k > hi {
+            hi = k;
+        }
+    }
+    let bucket_bits = (m / 2).max(1).ilog2();
     let span_bits = 64 - (hi - lo).leading_zeros();
     let shift = span_bits.saturating_sub(bucket_bits);
-    let bucket = |k: u64| ((k - lo) >> shift) as usize;
-    let mut start = vec![0u32; (1usize << bucket_bits.min(span_bits)) + 2];
+    let buckets = ((hi - lo) >> shift) as usize + 1;
+    let mut start = vec![0u32; buckets + 2];
     for &k in &keys {
-        start[bucket(k) + 2] += 1;
+        start[((k - lo) >> shift) as usize + 2] += 1;
     }
+    let largest = start.iter().copied().max().unwrap_or(0);
     for b in 2..start.len() {
         start[b] += start[b - 1];
     }
-    let mut sorted = vec![0u32; m];
-    for (t, &k) in keys.iter().enumerate() {
-        let slot = &mut start[bucket(k) + 1];
-        sorted[*slot as usize] = t as u32;
+    let mut sorted = vec![RankedThroat::default(); m];
+    let (pore1, pore2) = (&d.throat_pore1[..m], &d.throat_pore2[..m]);
+    for (t, ((&key, &a), &b)) in keys.iter().zip(pore1).zip(pore2).enumerate() {
+        let slot = &mut start[((key - lo) >> shift) as usize + 1];
+        sorted[*slot as usize] =
+            RankedThroat { key, throat: t as u32, pores: [a as u32, b as u32] };
         *slot += 1;
     }
-    // start[b] is now the beginning of bucket b and start[b + 1] its end.
-    for b in 0..start.len() - 1 {
-        let run = &mut sorted[start[b] as usize..start[b + 1] as usize];
-        if run.len() > 1 {
-            run.sort_unstable_by_key(|&t| (keys[t as usize], t));
+    if largest <= 16 {
+        // Every bucket is short and the buckets are in order: one insertion pass over the whole
+        // array moves each record at most within its bucket. Stable, so equal keys keep their
+        // throat order from the distribution pass.
+        insertion_sort_by_key(&mut sorted);
+    } else {
+        // start[b] is now the beginning of bucket b and start[b + 1] its end.
+        for b in 0..buckets {
+            let run = &mut sorted[start[b] as usize..start[b + 1] as usize];
+            if run.len() > 16 {
+                run.sort_unstable_by_key(|r| (r.key, r.throat));
+            } else {
+                insertion_sort_by_key(run);
+            }
         }
     }
     let mut rank = vec![0u32; m];
-    for (k, &t) in sorted.iter().enumerate() {
-        rank[t as usize] = k as u32;
+    for (k, r) in sorted.iter().enumerate() {
+        rank[r.throat as usize] = k as u32;
     }
     (sorted, rank)
 }
 
-/// The non-trapping invasion sequence until `stop_at_breakthrough` or the front empties, or
-/// the saturation target is reached.
-fn sequence(network: &Network, stop: StopAt) -> (Vec<InvasionStep>, Vec<bool>) {
+/// Stable insertion sort of `run` by key (O(length + inversions)).
+fn insertion_sort_by_key(run: &mut [RankedThroat]) {
+    for i in 1..run.len() {
+        let x = run[i];
+        if run[i - 1].key <= x.key {
+            continue;
+        }
+        let mut j = i;
+        while j > 0 && run[j - 1].key > x.key {
+            run[j] = run[j - 1];
+            j -= 1;
+        }
+        run[j] = x;
+    }
+}
+
+/// Pore state byte: the pore holds gas.
+const GAS: u8 = 1;
+
+/// The non-trapping invasion sequence until the stop rule holds or the front empties, and the
+/// final gas state (a byte per pore, [`GAS`] set for gas).
+///
+/// The front queue holds exactly the throats with one gas and one water pore: invading a pore
+/// queues its throats to water and unqueues its throats to gas, so every pop invades.
+#[inline(never)]
+fn sequence(
+    network: &Network,
+    sorted: &[RankedThroat],
+    rank: &[u32],
+    stop: StopAt,
+) -> (Vec<InvasionStep>, Vec<u8>) {
     let n = network.pore_count();
-    let mut gas = vec![false; n];
-    let (sorted, rank) = ranks(network);
-    let mut heap = RankQueue::new(network.throat_count());
+    let mut state = vec![0u8; n];
+    let mut queue = RankQueue::new(network.throat_count());
     let total: f64 = network.data().pore_volume.iter().sum();
     let mut volume = 0.0;
     for &p in &network.data().inlet {
-        gas[p] = true;
+        state[p] = GAS;
         volume += network.volume(p);
     }
-    if stop == StopAt::Breakthrough && network.data().inlet.iter().any(|&p| network.is_outlet(p)) {
-        return (Vec::new(), gas);
+    let breakthrough = stop == StopAt::Breakthrough;
+    if breakthrough && network.data().inlet.iter().any(|&p| network.is_outlet(p)) {
+        return (Vec::new(), state);
     }
+    let target = match stop {
+        StopAt::Saturation(s) => Some(s),
+        _ => None,
+    };
     for &p in &network.data().inlet {
-        for (t, q) in network.neighbours(p) {
-            if !gas[q] {
-                heap.insert(rank[t] as usize);
+        for &(t, q) in network.adjacency(p) {
+            if state[q as usize] == 0 {
+                queue.insert(rank[t as usize] as usize);
             }
         }
     }
-    let mut steps = Vec::new();
-    while let Some(k) = heap.pop_min() {
-        let throat = sorted[k] as usize;
-        let (a, b) = network.throat_pores(throat);
-        let pore = if gas[a] { b } else { a };
-        if gas[pore] {
-            continue;
+    let mut steps = Vec::with_capacity(if breakthrough { n / 4 } else { n });
+    while let Some(k) = queue.pop_min() {
+        let ranked = &sorted[k];
+        let [a, b] = ranked.pores;
+        let pore = if state[a as usize] == GAS { b } else { a } as usize;
+        if let Some(target) = target {
+            if volume / total >= target {
+                break;
+            }
+            volume += network.volume(pore);
         }
-        if let StopAt::Saturation(target) = stop
-            && volume / total >= target
-        {
-            break;
-        }
-        gas[pore] = true;
-        volume += network.volume(pore);
+        state[pore] = GAS;
         steps.push(InvasionStep {
             step: steps.len() + 1,
             pore,
-            throat,
-            entry_pressure: network.entry_pressure(throat),
+            throat: ranked.throat as usize,
+            entry_pressure: ranked.entry_pressure(),
         });
-        if stop == StopAt::Breakthrough && network.is_outlet(pore) {
+        if breakthrough && network.is_outlet(pore) {
             break;
         }
-        for (t, q) in network.neighbours(pore) {
-            if !gas[q] {
-                heap.insert(rank[t] as usize);
+        for &(t, q) in network.adjacency(pore) {
+            let r = rank[t as usize] as usize;
+            if state[q as usize] == 0 {
+                queue.insert(r);
+            } else {
+                queue.remove(r);
             }
         }
     }
-    (steps, gas)
+    (steps, state)
 }
 
-/// Water clusters of the state `gas` that do not reach a water outlet pore.
-fn trapped_clusters(network: &Network, gas: &[bool]) -> Vec<Vec<usize>> {
+/// Pore state bit: the pore is water in the trapping run's final state (set during
+/// [`trapped_steps`]).
+const FINAL_WATER: u8 = 2;
+
+/// Union-find over the water pores of `state` (no [`GAS`] bit), joined by the throats between
+/// two water pores.
+#[inline(never)]
+fn water_sets(network: &Network, state: &[u8]) -> UnionFind {
     let n = network.pore_count();
-    let mut uf = UnionFind::new(n, |p| network.is_outlet(p));
-    for t in 0..network.throat_count() {
-        let (a, b) = network.throat_pores(t);
-        if !gas[a] && !gas[b] {
-            uf.union(a, b);
-        }
-    }
-    let mut slot = vec![usize::MAX; n];
-    let mut clusters: Vec<Vec<usize>> = Vec::new();
-    for p in (0..n).filter(|&p| !gas[p]) {
-        if uf.touches_outlet(p) {
+    let mut sets = UnionFind::with_outlets(n, &network.data().outlet);
+    for p in 0..n {
+        if state[p] & GAS != 0 {
             continue;
         }
-        let r = uf.find(p);
-        if slot[r] == usize::MAX {
-            slot[r] = clusters.len();
-            clusters.push(Vec::new());
+        for &(_, q) in network.adjacency(p) {
+            let q = q as usize;
+            if q > p && state[q] & GAS == 0 {
+                sets.union(p, q);
+            }
         }
-        clusters[slot[r]].push(p);
+    }
+    sets
+}
+
+/// The sets of `sets` over the water pores of `state` that do not touch the outlet, as sorted
+/// pore lists.
+#[inline(never)]
+fn trapped_clusters(sets: &mut UnionFind, state: &[u8]) -> Vec<Vec<usize>> {
+    let n = state.len();
+    let mut slot = vec![u32::MAX; n];
+    let mut sizes: Vec<usize> = Vec::new();
+    for (p, &s) in state.iter().enumerate() {
+        if s & GAS != 0 {
+            continue;
+        }
+        let r = sets.find(p);
+        if sets.root_touches_outlet(r) {
+            continue;
+        }
+        if slot[r] == u32::MAX {
+            slot[r] = sizes.len() as u32;
+            sizes.push(0);
+        }
+        sizes[slot[r] as usize] += 1;
+    }
+    let mut clusters: Vec<Vec<usize>> = sizes.iter().map(|&s| Vec::with_capacity(s)).collect();
+    if clusters.is_empty() {
+        return clusters;
+    }
+    for (p, &s) in state.iter().enumerate() {
+        if s & GAS == 0 {
+            let r = sets.find(p);
+            if slot[r] != u32::MAX {
+                clusters[slot[r] as usize].push(p);
+            }
+        }
     }
     clusters
 }
 
 /// Marks the steps whose pore was already cut off from the outlet when it was reached, by
-/// adding pores back to the water in reverse order of invasion.
-fn trapped_steps(network: &Network, steps: &[InvasionStep], gas_at_end: &[bool]) -> Vec<bool> {
-    let mut water: Vec<bool> = gas_at_end.iter().map(|g| !g).collect();
-    let mut uf = UnionFind::new(network.pore_count(), |p| network.is_outlet(p));
-    for t in 0..network.throat_count() {
-        let (a, b) = network.throat_pores(t);
-        if water[a] && water[b] {
-            uf.union(a, b);
+/// adding pores back to the water in reverse order of invasion (a reverse-time union-find,
+/// O(N α(N))). On return `state` is the trapping run's final state (gas = inlet and untrapped
+/// steps) and the second union-find holds its water clusters: the non-trapping run's final
+/// water joined with the trapped pores as they are found.
+#[inline(never)]
+fn trapped_steps(
+    network: &Network,
+    steps: &[InvasionStep],
+    state: &mut [u8],
+) -> (Vec<bool>, UnionFind) {
+    let mut sets = water_sets(network, state);
+    let mut final_sets = sets.clone();
+    for s in state.iter_mut() {
+        if *s & GAS == 0 {
+            *s = FINAL_WATER;
         }
     }
     let mut trapped = vec![false; steps.len()];
     for (k, s) in steps.iter().enumerate().rev() {
-        water[s.pore] = true;
-        for (_, q) in network.neighbours(s.pore) {
-            if water[q] {
-                uf.union(s.pore, q);
+        let pore = s.pore;
+        state[pore] = 0;
+        let mut root = pore;
+        for &(_, q) in network.adjacency(pore) {
+            if state[q as usize] & GAS == 0 {
+                root = sets.join(root, q as usize);
             }
         }
-        trapped[k] = !uf.touches_outlet(s.pore);
+        if !sets.root_touches_outlet(root) {
+            trapped[k] = true;
+            state[pore] = FINAL_WATER;
+            let mut root = pore;
+            for &(_, q) in network.adjacency(pore) {
+                if state[q as usize] == FINAL_WATER {
+                    root = final_sets.join(root, q as usize);
+                }
+            }
+        }
     }
-    trapped
+    for (s, &t) in steps.iter().zip(&trapped) {
+        if !t {
+            state[s.pore] = GAS;
+        }
+    }
+    (trapped, final_sets)
 }
 
 /// Invades `network` from its inlet set.
@@ -247,22 +382,26 @@ pub fn invade(network: &Network, options: InvasionOptions) -> Result<Invasion, E
         (true, StopAt::Saturation(_)) => StopAt::All,
         (_, stop) => stop,
     };
-    let (mut steps, mut gas) = sequence(network, first_stop);
+    let (sorted, rank) = ranks(network);
+    let (mut steps, mut state) = sequence(network, &sorted, &rank, first_stop);
+    drop((sorted, rank));
+    let mut final_sets = None;
     if options.trapping {
-        let trapped = trapped_steps(network, &steps, &gas);
-        let mut kept = Vec::with_capacity(steps.len());
-        for (s, &t) in steps.iter().zip(&trapped) {
-            if t {
-                gas[s.pore] = false;
-            } else {
-                kept.push(InvasionStep { step: kept.len() + 1, ..*s });
+        let (trapped, sets) = trapped_steps(network, &steps, &mut state);
+        final_sets = Some(sets);
+        let mut kept = 0;
+        for k in 0..steps.len() {
+            if !trapped[k] {
+                steps[kept] = InvasionStep { step: kept + 1, ..steps[k] };
+                kept += 1;
             }
         }
-        steps = kept;
+        steps.truncate(kept);
     }
     let total: f64 = network.data().pore_volume.iter().sum();
-    let mut volume: f64 = network.data().inlet.iter().map(|&p| network.volume(p)).sum();
+    let inlet_volume: f64 = network.data().inlet.iter().map(|&p| network.volume(p)).sum();
     if let StopAt::Saturation(target) = options.stop {
+        let mut volume = inlet_volume;
         let mut keep = 0;
         for s in &steps {
             if volume / total >= target {
@@ -271,17 +410,25 @@ pub fn invade(network: &Network, options: InvasionOptions) -> Result<Invasion, E
             volume += network.volume(s.pore);
             keep += 1;
         }
-        for s in &steps[keep..] {
-            gas[s.pore] = false;
+        if keep < steps.len() {
+            for s in &steps[keep..] {
+                state[s.pore] = FINAL_WATER;
+            }
+            // Pores given back to the water join clusters: recount them.
+            final_sets = None;
         }
         steps.truncate(keep);
-        volume = network.data().inlet.iter().map(|&p| network.volume(p)).sum();
     }
     let mut pore_step = vec![NOT_INVADED; network.pore_count()];
+    let mut breakthrough = None;
     for &p in &network.data().inlet {
         pore_step[p] = 0;
+        if network.is_outlet(p) {
+            breakthrough = Some(0);
+        }
     }
     let mut curve = Vec::with_capacity(steps.len() + 1);
+    let mut volume = inlet_volume;
     curve.push((0.0, volume / total));
     let mut pc: f64 = 0.0;
     for s in &steps {
@@ -289,16 +436,17 @@ pub fn invade(network: &Network, options: InvasionOptions) -> Result<Invasion, E
         volume += network.volume(s.pore);
         pc = pc.max(s.entry_pressure);
         curve.push((pc, volume / total));
+        if breakthrough.is_none() && network.is_outlet(s.pore) {
+            breakthrough = Some(s.step);
+        }
     }
-    let breakthrough = if network.data().inlet.iter().any(|&p| network.is_outlet(p)) {
-        Some(0)
-    } else {
-        steps.iter().find(|s| network.is_outlet(s.pore)).map(|s| s.step)
-    };
     Ok(Invasion {
         steps,
         breakthrough,
-        trapped_clusters: trapped_clusters(network, &gas),
+        trapped_clusters: trapped_clusters(
+            &mut final_sets.unwrap_or_else(|| water_sets(network, &state)),
+            &state,
+        ),
         pore_step,
         capillary_pressure_saturation: curve,
     })
@@ -373,10 +521,34 @@ mod tests {
             let (sorted, rank) = ranks(&net);
             let mut expected: Vec<u32> = (0..apertures.len() as u32).collect();
             expected.sort_by_key(|&t| (net.entry_pressure(t as usize).to_bits(), t));
-            proptest::prop_assert_eq!(&sorted, &expected);
-            for (k, &t) in sorted.iter().enumerate() {
-                proptest::prop_assert_eq!(rank[t as usize] as usize, k);
+            let order: Vec<u32> = sorted.iter().map(|r| r.throat).collect();
+            proptest::prop_assert_eq!(&order, &expected);
+            for (k, r) in sorted.iter().enumerate() {
+                let t = r.throat as usize;
+                proptest::prop_assert_eq!(rank[t] as usize, k);
+                proptest::prop_assert_eq!(r.entry_pressure().to_bits(), net.entry_pressure(t).to_bits());
+                proptest::prop_assert_eq!(r.pores, [t as u32, t as u32 + 1]);
             }
+        }
+    }
+
+    #[test]
+    fn a_network_without_throats_invades_nothing() {
+        let net = Network::new(NetworkData {
+            pore_x: vec![0.0, 1.0],
+            pore_y: vec![0.0; 2],
+            pore_volume: vec![1.0; 2],
+            inlet: vec![0],
+            outlet: vec![1],
+            surface_tension: 0.07,
+            ..NetworkData::default()
+        })
+        .unwrap();
+        for trapping in [false, true] {
+            let inv = invade(&net, InvasionOptions { trapping, stop: StopAt::All }).unwrap();
+            assert!(inv.steps.is_empty() && inv.breakthrough.is_none());
+            // The water pore is an outlet pore, so nothing is trapped.
+            assert!(inv.trapped_clusters.is_empty());
         }
     }
 

@@ -28,6 +28,7 @@ mod fractal_dimension;
 mod implicit_pressure;
 mod invasion_output;
 mod invasion_percolation;
+mod nested_dissection;
 mod network;
 mod network_file;
 mod pattern_regime;

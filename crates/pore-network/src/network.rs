@@ -185,6 +185,10 @@ impl Network {
             .iter()
             .map(|&(t, q)| (t as usize, q as usize))
     }
+    /// The (throat, neighbouring pore) pairs of `pore` as stored (u32), for hot loops.
+    pub(crate) fn adjacency(&self, pore: usize) -> &[(u32, u32)] {
+        &self.adjacency[self.offsets[pore]..self.offsets[pore + 1]]
+    }
     /// The two pores of `throat`.
     pub fn throat_pores(&self, throat: usize) -> (usize, usize) {
         (self.data.throat_pore1[throat], self.data.throat_pore2[throat])

@@ -1,63 +1,70 @@
-//! A min-priority queue over distinct integer ranks 0..n: a 64-ary hierarchy of bit sets
-//! (insert and pop-min touch one word per level, ⌈log₆₄ n⌉ levels), much kinder to the cache
-//! than a binary heap for the invasion front.
+//! A min-priority queue over distinct integer ranks 0..n: a 64-ary hierarchy of bit sets, six
+//! levels deep (enough for any u32 rank), so insert, remove and pop-min touch one word per
+//! level with no search — much kinder to the cache than a binary heap for the invasion front.
+
+/// Levels of the hierarchy: 64⁶ = 2³⁶ > any u32 rank.
+const DEPTH: usize = 6;
 
 /// The set of queued ranks.
 pub(crate) struct RankQueue {
-    /// `levels[0]` holds one bit per rank; each higher level one bit per non-empty word below;
+    /// `levels[0]` holds one bit per rank, each higher level one bit per non-empty word below;
     /// the last level is a single word.
-    levels: Vec<Vec<u64>>,
+    levels: [Vec<u64>; DEPTH],
 }
 
 impl RankQueue {
-    /// An empty queue for ranks `0..n`.
+    /// An empty queue for ranks `0..n` (n ≤ 2³²).
     pub(crate) fn new(n: usize) -> Self {
-        let mut levels = Vec::new();
         let mut words = n.div_ceil(64).max(1);
-        loop {
-            levels.push(vec![0u64; words]);
-            if words == 1 {
-                break;
-            }
+        let levels = std::array::from_fn(|_| {
+            let level = vec![0u64; words];
             words = words.div_ceil(64);
-        }
+            level
+        });
         RankQueue { levels }
     }
 
     /// Queues `rank` (a no-op if queued already).
+    #[inline]
     pub(crate) fn insert(&mut self, rank: usize) {
         let mut i = rank;
         for level in &mut self.levels {
-            let word = &mut level[i / 64];
-            let was_empty = *word == 0;
-            *word |= 1 << (i % 64);
-            if !was_empty {
+            let word = &mut level[i >> 6];
+            let was = *word;
+            *word = was | (1 << (i & 63));
+            if was != 0 {
                 return;
             }
-            i /= 64;
+            i >>= 6;
+        }
+    }
+
+    /// Unqueues `rank` (a no-op if it is not queued).
+    #[inline]
+    pub(crate) fn remove(&mut self, rank: usize) {
+        let mut i = rank;
+        for level in &mut self.levels {
+            let word = &mut level[i >> 6];
+            *word &= !(1 << (i & 63));
+            if *word != 0 {
+                return;
+            }
+            i >>= 6;
         }
     }
 
     /// Removes and returns the smallest queued rank.
+    #[inline]
     pub(crate) fn pop_min(&mut self) -> Option<usize> {
-        let top = self.levels.len() - 1;
-        if self.levels[top][0] == 0 {
+        if self.levels[DEPTH - 1][0] == 0 {
             return None;
         }
         let mut i = 0;
         for level in self.levels.iter().rev() {
-            i = i * 64 + level[i].trailing_zeros() as usize;
+            i = (i << 6) | level[i].trailing_zeros() as usize;
         }
-        let rank = i;
-        for level in &mut self.levels {
-            let word = &mut level[i / 64];
-            *word &= !(1 << (i % 64));
-            if *word != 0 {
-                break;
-            }
-            i /= 64;
-        }
-        Some(rank)
+        self.remove(i);
+        Some(i)
     }
 }
 
@@ -67,23 +74,46 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        /// Inserts, removals and pops agree with a sorted set.
         #[test]
-        fn pops_in_ascending_order_like_a_sorted_set(
-            ranks in proptest::collection::vec(0usize..300_000, 0..400)
+        fn behaves_like_a_sorted_set(
+            ops in proptest::collection::vec((0usize..300_000, 0u8..3), 0..400)
         ) {
             let mut q = RankQueue::new(300_000);
             let mut set = std::collections::BTreeSet::new();
-            for (k, &r) in ranks.iter().enumerate() {
-                q.insert(r);
-                set.insert(r);
-                if k % 3 == 2 {
-                    prop_assert_eq!(q.pop_min(), set.pop_first());
+            for &(r, op) in &ops {
+                match op {
+                    0 => {
+                        q.insert(r);
+                        set.insert(r);
+                    }
+                    1 => {
+                        q.remove(r);
+                        set.remove(&r);
+                        if let Some(&near) = set.range(r..).next() {
+                            q.remove(near);
+                            set.remove(&near);
+                        }
+                    }
+                    _ => prop_assert_eq!(q.pop_min(), set.pop_first()),
                 }
             }
             while let Some(r) = set.pop_first() {
                 prop_assert_eq!(q.pop_min(), Some(r));
             }
             prop_assert_eq!(q.pop_min(), None);
+        }
+    }
+
+    #[test]
+    fn small_and_single_word_queues() {
+        for n in [2usize, 63, 64, 65, 4096, 4097] {
+            let mut q = RankQueue::new(n);
+            q.insert(n - 1);
+            q.insert(0);
+            q.remove(0);
+            assert_eq!(q.pop_min(), Some(n - 1));
+            assert_eq!(q.pop_min(), None);
         }
     }
 }

@@ -1,9 +1,10 @@
 //! Steady single-phase (Darcy/Stokes) flow across a network: throat conductance
 //! g = π r⁴ / (8 μ ℓ) (Poiseuille, = A k/(μ ℓ) with A = πr², k = r²/8), pressures fixed on the
-//! inlet and outlet sets, solved with faer's sparse Cholesky; gives the network's flow rate and
-//! permeability.
+//! inlet and outlet sets, solved for the free pores only with faer's sparse Cholesky in a
+//! geometric nested-dissection order (`nested_dissection.rs`, in place of faer's default
+//! approximate minimum degree); gives the network's flow rate and permeability.
 
-use crate::implicit_pressure::ImplicitPressure;
+use crate::nested_dissection::{Graph, nested_dissection};
 use crate::union_find::UnionFind;
 use crate::{Error, Network};
 use seep_core::{Allowed, require};
@@ -35,6 +36,114 @@ impl SinglePhaseFlow {
         let dp = require("pressure_drop", pressure_drop, "Pa", Allowed::POSITIVE)?;
         Ok(self.flow_rate * mu * l / (a * dp))
     }
+}
+
+/// Solves Σ_j g_ij (p_i − p_j) = Σ_{fixed j} g_ij p_j for the unknown pores `pores` (`index`
+/// maps a pore to its unknown, `u32::MAX` for the others; `boundary(j)` is the pressure of a
+/// fixed pore) by faer's sparse Cholesky in a nested-dissection order.
+fn solve_unknowns(
+    network: &Network,
+    g: &[f64],
+    pores: &[usize],
+    index: &[u32],
+    boundary: impl Fn(usize) -> Option<f64>,
+) -> Result<Vec<f64>, Error> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::sparse::linalg::cholesky::{SymmetricOrdering, factorize_symbolic_cholesky};
+    use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+    let fail = |e: String| Error::LinearSolve { step: 0, reason: e };
+    let m = pores.len();
+    // The graph of the unknowns and its elimination order.
+    let (mut x, mut y) = (Vec::with_capacity(m), Vec::with_capacity(m));
+    let mut start = Vec::with_capacity(m + 1);
+    let mut neighbours = Vec::with_capacity(2 * network.throat_count());
+    start.push(0);
+    for &i in pores {
+        x.push(network.data().pore_x[i]);
+        y.push(network.data().pore_y[i]);
+        for &(_, j) in network.adjacency(i) {
+            if index[j as usize] != u32::MAX {
+                neighbours.push(index[j as usize]);
+            }
+        }
+        start.push(neighbours.len());
+    }
+    let order = nested_dissection(&Graph { x: &x, y: &y, start: &start, neighbours: &neighbours });
+    let mut inverse = vec![0usize; m];
+    for (k, &i) in order.iter().enumerate() {
+        inverse[i as usize] = k;
+    }
+    let forward: Vec<usize> = order.iter().map(|&i| i as usize).collect();
+    // The matrix in CSC (symmetric, both triangles; rows sorted, parallel throats merged) and
+    // the right-hand side.
+    let mut col_ptr = Vec::with_capacity(m + 1);
+    let mut row_idx = Vec::with_capacity(m + neighbours.len());
+    let mut values = Vec::with_capacity(m + neighbours.len());
+    let mut b = vec![0.0; m];
+    let mut column: Vec<(usize, f64)> = Vec::new();
+    col_ptr.push(0);
+    for (c, &i) in pores.iter().enumerate() {
+        column.clear();
+        let mut diagonal = 0.0;
+        for &(t, j) in network.adjacency(i) {
+            let (gt, j) = (g[t as usize], j as usize);
+            diagonal += gt;
+            if index[j] != u32::MAX {
+                column.push((index[j] as usize, -gt));
+            } else if let Some(p) = boundary(j) {
+                b[c] += gt * p;
+            }
+        }
+        column.push((c, diagonal));
+        column.sort_unstable_by_key(|e| e.0);
+        for (k, &(r, v)) in column.iter().enumerate() {
+            match values.last_mut() {
+                Some(last) if k > 0 && column[k - 1].0 == r => *last += v,
+                _ => {
+                    row_idx.push(r);
+                    values.push(v);
+                }
+            }
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let pattern = SymbolicSparseColMatRef::new_checked(m, m, &col_ptr, None, &row_idx);
+    let permutation = faer::perm::PermRef::new_checked(&forward, &inverse, m);
+    let symbolic = factorize_symbolic_cholesky(
+        pattern,
+        faer::Side::Lower,
+        SymmetricOrdering::Custom(permutation),
+        Default::default(),
+    )
+    .map_err(|e| fail(format!("{e:?}")))?;
+    // Single-threaded: on the shared 2-core machine the rayon-parallel factorisation spent
+    // 0.5 G instructions waiting and ran 5–10 % slower (L = 400).
+    let par = faer::Par::Seq;
+    let mut factor = vec![0.0; symbolic.len_val()];
+    let mut work = MemBuffer::try_new(
+        symbolic
+            .factorize_numeric_llt_scratch::<f64>(par, Default::default())
+            .or(symbolic.solve_in_place_scratch::<f64>(1, par)),
+    )
+    .map_err(|e| fail(format!("{e:?}")))?;
+    let llt = symbolic
+        .factorize_numeric_llt::<f64>(
+            &mut factor,
+            SparseColMatRef::new(pattern, &values),
+            faer::Side::Lower,
+            Default::default(),
+            par,
+            MemStack::new(&mut work),
+            Default::default(),
+        )
+        .map_err(|e| fail(format!("{e:?}")))?;
+    llt.solve_in_place_with_conj(
+        faer::Conj::No,
+        faer::MatMut::from_column_major_slice_mut(&mut b, m, 1),
+        par,
+        MemStack::new(&mut work),
+    );
+    Ok(b)
 }
 
 /// Solves Σ_j g_ij (p_j − p_i) = 0 in every free pore, p = `inlet_pressure` on the inlet set
@@ -78,32 +187,22 @@ pub fn single_phase_flow(
     }
     let floating: Vec<bool> = (0..n).map(|i| !uf.touches_outlet(i)).collect();
     let unknown = |i: usize| !fixed(i) && !floating[i];
-    let mut diagonal = vec![1.0; n];
-    let mut rhs = vec![0.0; n];
-    for i in 0..n {
-        if !unknown(i) {
-            rhs[i] = if fixed(i) { boundary(i) } else { 0.0 };
-            continue;
-        }
-        let mut d = 0.0;
-        for (t, j) in network.neighbours(i) {
-            d += g[t];
-            if fixed(j) {
-                rhs[i] += g[t] * boundary(j);
-            }
-        }
-        diagonal[i] = d;
+    let mut index = vec![u32::MAX; n];
+    let mut pores = Vec::new();
+    for i in (0..n).filter(|&i| unknown(i)) {
+        index[i] = pores.len() as u32;
+        pores.push(i);
     }
-    let mut solver = ImplicitPressure::new(network)?;
-    solver.solve(
-        0,
-        &diagonal,
-        |t| {
-            let (a, b) = network.throat_pores(t);
-            if unknown(a) && unknown(b) { g[t] } else { 0.0 }
-        },
-        &mut rhs,
-    )?;
+    let mut rhs = vec![0.0; n];
+    for i in (0..n).filter(|&i| fixed(i)) {
+        rhs[i] = boundary(i);
+    }
+    if !pores.is_empty() {
+        let p = solve_unknowns(network, &g, &pores, &index, |j| fixed(j).then(|| boundary(j)))?;
+        for (&i, &v) in pores.iter().zip(&p) {
+            rhs[i] = v;
+        }
+    }
     let pressure: Vec<f64> = (0..n).map(|i| if floating[i] { f64::NAN } else { rhs[i] }).collect();
     let (mut inflow, mut outflow) = (0.0, 0.0);
     for (t, &gt) in g.iter().enumerate() {
@@ -128,6 +227,46 @@ pub fn single_phase_flow(
 mod tests {
     use super::*;
     use crate::NetworkData;
+
+    /// The nested-dissection solve equals the minimum-degree-ordered Cholesky solve on the full
+    /// pattern (the drainage solver) to round-off, on a disordered lattice with parallel throats.
+    #[test]
+    fn nested_dissection_solve_equals_the_minimum_degree_solve() {
+        let net = crate::SquareLattice::report(37, 0.6, crate::Injection::Face).build(3).unwrap();
+        let mut d = net.data().clone();
+        for t in [5, 400, 1300] {
+            d.throat_pore1.push(d.throat_pore1[t]);
+            d.throat_pore2.push(d.throat_pore2[t]);
+            d.throat_aperture.push(0.5 * d.throat_aperture[t]);
+            d.throat_length.push(d.throat_length[t]);
+        }
+        let net = Network::new(d).unwrap();
+        let flow = single_phase_flow(&net, 1e-3, 2e5, 1e5).unwrap();
+        let g: Vec<f64> = (0..net.throat_count())
+            .map(|t| net.area(t) * net.permeability(t) / (1e-3 * net.length(t)))
+            .collect();
+        let fixed = |i: usize| net.is_inlet(i) || net.is_outlet(i);
+        let n = net.pore_count();
+        let (mut diagonal, mut rhs) = (vec![1.0; n], vec![0.0; n]);
+        for i in 0..n {
+            if fixed(i) {
+                rhs[i] = if net.is_inlet(i) { 2e5 } else { 1e5 };
+                continue;
+            }
+            diagonal[i] = net.neighbours(i).map(|(t, _)| g[t]).sum();
+            for (t, j) in net.neighbours(i).filter(|&(_, j)| fixed(j)) {
+                rhs[i] += g[t] * if net.is_inlet(j) { 2e5 } else { 1e5 };
+            }
+        }
+        let coupling = |t: usize| {
+            let (a, b) = net.throat_pores(t);
+            if fixed(a) || fixed(b) { 0.0 } else { g[t] }
+        };
+        let mut direct = crate::implicit_pressure::ImplicitPressure::new(&net).unwrap();
+        direct.solve(0, &diagonal, coupling, &mut rhs).unwrap();
+        let worst = flow.pressure.iter().zip(&rhs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-12 * 2e5, "{worst}");
+    }
 
     /// A lattice with equal apertures: pressure linear across it, Q = rows · g · Δp/(L − 1).
     #[test]

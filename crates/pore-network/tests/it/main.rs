@@ -1,7 +1,8 @@
 //! Integration tests of pore-network: network validation and file format, invasion invariants,
-//! viscous drainage.
+//! the fast invasion against the direct rule, viscous drainage.
 
 mod drainage;
 mod invasion_invariants;
+mod invasion_reference;
 mod issue_parallel_throats;
 mod network_validation;
