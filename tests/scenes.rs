@@ -348,6 +348,29 @@ fn sediment_scene_records_a_falling_k0_and_vtk_frames() {
     assert!(csv.lines().skip(1).any(|l| l.starts_with("2,")), "no reloading leg");
 }
 
+/// The undrained scene fits a Biot coefficient close to the closed form and recovers the dry
+/// curve (V3's test through a scene file).
+#[test]
+fn undrained_scene_fits_the_biot_coefficient() {
+    let out = scratch("biot");
+    let summary = run(&scene("undrained-biot.toml"), &out).unwrap();
+    let get = |name: &str| summary.results.iter().find(|(n, _)| n == name).unwrap().1;
+    let (b, closed) = (get("biot_fitted"), get("biot_closed_form"));
+    assert!(b > 0.0 && b <= 1.0 && (b - closed).abs() < 0.05, "{b} vs {closed}");
+    assert!(get("dry_curve_recovery_error") < 0.05);
+    assert!(get("pore_pressure_end_Pa") > 1e4);
+    let csv = std::fs::read_to_string(out.join("biot.csv")).unwrap();
+    assert_eq!(csv.lines().next(), Some(seep::dem::BIOT_CSV_COLUMNS));
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/undrained-biot.toml"),
+    )
+    .unwrap()
+    .replace("drainage = \"undrained\"", "drainage = \"undrained\"\nunload = true");
+    let path = Path::new("undrained.toml");
+    let err = classify(&Scene::from_toml(&text, path).unwrap()).unwrap_err().to_string();
+    assert!(err.contains("forcing.unload"), "{err}");
+}
+
 #[test]
 fn bad_new_sections_name_the_line_and_key_and_missing_keys_are_named() {
     let path = Path::new("ridge.toml");

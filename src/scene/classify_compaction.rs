@@ -1,10 +1,10 @@
-//! The selector's rule for a dry compaction scene: an oedometric load on a grain pack is carried
+//! The selector's rule for a compaction scene: an oedometric load on a grain pack is carried
 //! by grain contacts, so the model is grain-dem — dry, with no pore network and no fluid
-//! coupling built.
+//! coupling built, unless the scene asks for an undrained test, which adds the pore network.
 
 use super::classify::{Classification, Group, Model, Regime};
 use super::compaction_scene::compaction_setup;
-use super::{Scene, SceneError};
+use super::{Drainage, Scene, SceneError};
 
 /// Classifies an `oedometric-compaction` scene.
 pub fn classify_compaction(scene: &Scene) -> Result<Classification, SceneError> {
@@ -27,15 +27,27 @@ pub fn classify_compaction(scene: &Scene) -> Result<Classification, SceneError> 
             meaning: "√(m_min/k_n), the contact time unit; δt = 0.15 τ, below the computed limit (Eq 6–7, V13)",
         },
     ];
-    let mut reasons = vec![
-        format!(
-            "an oedometric load (σ_c = {:.3e} Pa, ε_v to {}) on a grain pack is carried by grain contacts, and K0 comes out of their friction and rearrangement (L244–270): grain-dem",
-            c.consolidation_stress, c.strain
-        ),
-        "dry scene: only grains and walls are built — no pore network, no fluid coupling (SPEC §1)"
-            .to_string(),
-    ];
-    if !scene.fluids.is_empty() {
+    let mut reasons = vec![format!(
+        "an oedometric load (σ_c = {:.3e} Pa, ε_v to {}) on a grain pack is carried by grain contacts, and K0 comes out of their friction and rearrangement (L244–270): grain-dem",
+        c.consolidation_stress, c.strain
+    )];
+    if c.drainage == Drainage::Undrained {
+        reasons.push(format!(
+            "undrained: after the drained consolidation the sample is sealed; a pore network is built on the grains (Eq 8–11, K_f = {:.3e} Pa, grains {}), its pressure forces act on the grains, and the same compaction is run dry to fit the Biot coefficient b of σ' = σ − b p (Eq 27, L336–343)",
+            c.fluid.bulk_modulus,
+            if c.grain_bulk_modulus.is_finite() {
+                format!("compressible, K_s = {:.3e} Pa (Eq 10)", c.grain_bulk_modulus)
+            } else {
+                "rigid".to_string()
+            }
+        ));
+    } else {
+        reasons.push(
+            "dry scene: only grains and walls are built — no pore network, no fluid coupling (SPEC §1)"
+                .to_string(),
+        );
+    }
+    if c.drainage == Drainage::Dry && !scene.fluids.is_empty() {
         reasons.push(
             "the scene's [fluids] are not used: a drained test measures the skeleton alone (σ' = σ − p with p fixed)".into(),
         );

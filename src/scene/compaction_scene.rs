@@ -1,6 +1,8 @@
-//! The dry grain-DEM scene: random placement, gravitational settling, isotropic consolidation
-//! and oedometric compaction with grain-dem (L244–270), recording K0 = σ_h/σ_v — grains and
-//! walls only, no pore fluid.
+//! The grain-DEM compaction scene: random placement, gravitational settling, isotropic
+//! consolidation and oedometric compaction with grain-dem (L244–270), recording K0 = σ_h/σ_v —
+//! grains and walls only, no pore fluid; or, with `drainage = "undrained"`, the consolidated
+//! sample sealed with a pore fluid and compacted beside the same compaction dry, fitting the Biot
+//! coefficient (L336–343, grain-dem's `UndrainedCompactionTest`).
 //!
 //! The procedure is grain-dem's `k0_test` with the scene's grains. Its numerical settings are the
 //! settling benchmark's (`SettlingProblem`: radii in [1, 5/3] cm, k_n = 1e7 N/m, ρ_s = 2650
@@ -13,10 +15,11 @@
 
 use super::chart::{LineChart, write_chart};
 use super::run::Outputs;
-use super::{Forcing, Model, Scene, SceneError, need};
+use super::{Drainage, Forcing, Model, Scene, SceneError, need};
 use grain_dem::{
-    Assembly, BoxWalls, CompactionPoint, ContactModel, Controls, Grains, LoadLeg, Placement,
-    StaticCriterion, StaticState, VtkSeries, consolidate_isotropic, oedometric_compaction, settle,
+    Assembly, BiotResult, BoxWalls, CompactionPoint, ContactModel, Controls, FluidProperties,
+    Grains, LoadLeg, Placement, StaticCriterion, StaticState, UndrainedCompactionTest, VtkSeries,
+    consolidate_isotropic, oedometric_compaction, settle,
 };
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -34,6 +37,10 @@ pub const DEFAULT_CONSOLIDATION_STRESS: f64 = 20e3;
 pub const DEFAULT_GRAINS: usize = 400;
 /// Gravity during settling [m/s²].
 pub const GRAVITY: f64 = 9.81;
+/// Default water bulk modulus of an undrained scene, the report's K_f (L340) [Pa].
+pub const DEFAULT_WATER_BULK_MODULUS: f64 = 1e7;
+/// Default water viscosity [Pa·s].
+pub const DEFAULT_WATER_VISCOSITY: f64 = 1e-3;
 
 /// δt/τ, τ = √(m_min/k_n), of the settling benchmark [-].
 const STEP_OVER_TAU: f64 = 0.15;
@@ -74,8 +81,16 @@ pub struct CompactionSetup {
     pub consolidation_stress: f64,
     /// Strain at the end of the first loading [-].
     pub strain: f64,
-    /// Whether to unload and reload.
+    /// Whether to unload and reload (dry only).
     pub unload: bool,
+    /// Dry or undrained.
+    pub drainage: Drainage,
+    /// Contact-bond strength σ̄_c = τ̄_c, if the contacts are bonded [Pa].
+    pub bond_strength: Option<f64>,
+    /// The pore fluid of an undrained run.
+    pub fluid: FluidProperties,
+    /// K_s of Eq 10 (infinite: rigid grains) [Pa].
+    pub grain_bulk_modulus: f64,
 }
 
 impl CompactionSetup {
@@ -93,7 +108,13 @@ fn invalid(message: String) -> SceneError {
 
 /// The setup of a scene with `forcing.kind = "oedometric-compaction"`.
 pub fn compaction_setup(scene: &Scene) -> Result<CompactionSetup, SceneError> {
-    let Forcing::OedometricCompaction { consolidation_stress, strain, unload } = &scene.forcing
+    let Forcing::OedometricCompaction {
+        consolidation_stress,
+        strain,
+        unload,
+        drainage,
+        bond_strength,
+    } = &scene.forcing
     else {
         return Err(invalid(
             "grain-dem with pore fluids (gas injection, fracturing) is not wired into `seep run` yet (issues #7–#8); dry grain-dem runs need forcing.kind = \"oedometric-compaction\"".into(),
@@ -111,6 +132,30 @@ pub fn compaction_setup(scene: &Scene) -> Result<CompactionSetup, SceneError> {
     let grains = scene.domain.grains.unwrap_or(DEFAULT_GRAINS);
     check("domain.grains", grains as f64, "-", seep_core::Allowed::new(2.0, true, 1e6, true))?;
     let min_radius = 2.0 * mean / (1.0 + ratio);
+    let drainage = drainage.unwrap_or(Drainage::Dry);
+    if drainage == Drainage::Undrained && *unload == Some(true) {
+        return Err(invalid(
+            "forcing.unload is for dry runs; an undrained run loads once (drainage = \"undrained\")"
+                .into(),
+        ));
+    }
+    let positive = |name: &'static str, value: f64| {
+        check(name, value, "Pa", seep_core::Allowed::new(0.0, false, f64::INFINITY, true))
+    };
+    let bond_strength = match bond_strength {
+        Some(b) => Some(positive("forcing.bond_strength", b.si())?),
+        None => None,
+    };
+    let water_bulk_modulus =
+        scene.fluids.water_bulk_modulus.map_or(DEFAULT_WATER_BULK_MODULUS, |k| k.si());
+    let viscosity = scene.fluids.water_viscosity.map_or(DEFAULT_WATER_VISCOSITY, |v| v.si());
+    let fluid = FluidProperties { viscosity, bulk_modulus: water_bulk_modulus }
+        .validated()
+        .map_err(|e| invalid(format!("[fluids]: {e}")))?;
+    let grain_bulk_modulus = match s.grain_bulk_modulus {
+        Some(k) => positive("sediment.grain_bulk_modulus", k.si())?,
+        None => f64::INFINITY,
+    };
     Ok(CompactionSetup {
         grains,
         min_radius,
@@ -121,7 +166,11 @@ pub fn compaction_setup(scene: &Scene) -> Result<CompactionSetup, SceneError> {
         friction: s.friction.unwrap_or(DEFAULT_FRICTION),
         consolidation_stress: consolidation_stress.map_or(DEFAULT_CONSOLIDATION_STRESS, |p| p.si()),
         strain: *strain,
-        unload: unload.unwrap_or(true),
+        unload: unload.unwrap_or(drainage == Drainage::Dry),
+        drainage,
+        bond_strength,
+        fluid,
+        grain_bulk_modulus,
     })
 }
 
@@ -182,7 +231,19 @@ pub fn run_compaction_scene(scene: &Scene, dir: &Path) -> Result<Outputs, SceneE
     )
     .map_err(dem_error)?;
     vtk.write_frame(&a).map_err(dem_error)?;
+    if let Some(strength) = c.bond_strength {
+        a.set_model(
+            model
+                .with_wall_friction(0.0)
+                .and_then(|m| m.with_bond_strength(strength, strength))
+                .map_err(dem_error)?,
+        );
+        a.bond_contacts().map_err(dem_error)?;
+    }
     let speed = COMPACTION_SPEED * c.min_radius / tau;
+    if c.drainage == Drainage::Undrained {
+        return run_undrained(&c, &a, speed, dir, [&settled, &consolidated], tau);
+    }
     let mut legs = vec![LoadLeg { speed, strain: c.strain, stress_floor: 0.0 }];
     if c.unload {
         legs.push(LoadLeg { speed: -speed, strain: 0.0, stress_floor: c.consolidation_stress });
@@ -297,5 +358,74 @@ fn stress_strain_chart(points: &[CompactionPoint]) -> LineChart {
         x_label: "vertical strain ε_v [-]".into(),
         y_label: "stress [kPa]".into(),
         series: by_leg(points, |p| (p.strain, p.vertical_stress / 1e3)),
+    }
+}
+
+/// The undrained compaction of the consolidated sample `a` beside the dry one: writes
+/// `biot.csv` and `biot.svg` with the VTK frames of the settled and consolidated grains.
+fn run_undrained(
+    c: &CompactionSetup,
+    a: &Assembly,
+    speed: f64,
+    dir: &Path,
+    [settled, consolidated]: [&StaticState; 2],
+    tau: f64,
+) -> Result<Outputs, SceneError> {
+    // `run_on` uses the strain, speed, record interval, fluid and K_s of the test.
+    let test = UndrainedCompactionTest {
+        strain: c.strain,
+        speed,
+        record_every: RECORD_EVERY,
+        fluid: c.fluid,
+        solid_bulk_modulus: c.grain_bulk_modulus,
+        ..UndrainedCompactionTest::report(c.grains, c.bond_strength.unwrap_or(0.0))
+    };
+    let r = test.run_on(a).map_err(dem_error)?;
+    let files = ["biot.csv", "biot.svg"];
+    r.write_csv(&dir.join(files[0])).map_err(dem_error)?;
+    write_chart(&dir.join(files[1]), &biot_chart(&r))?;
+    let last = r.saturated[r.saturated.len() - 1];
+    let results = vec![
+        ("grains".to_string(), a.grains().len() as f64),
+        ("time_step_over_tau".to_string(), a.controls().dt / tau),
+        ("settling_steps".to_string(), settled.steps as f64),
+        ("consolidation_steps".to_string(), consolidated.steps as f64),
+        ("consolidated_porosity".to_string(), consolidated.porosity),
+        ("biot_fitted".to_string(), r.fitted_biot),
+        ("biot_closed_form".to_string(), r.closed_form_biot),
+        ("drained_bulk_modulus_Pa".to_string(), r.drained_bulk_modulus),
+        ("dry_curve_recovery_error".to_string(), r.recovery_error),
+        ("pore_pressure_end_Pa".to_string(), last.pressure),
+        ("total_vertical_stress_end_Pa".to_string(), last.total_vertical_stress),
+        ("fluid_volume_imbalance_m3".to_string(), r.fluid_imbalance),
+    ];
+    let mut outputs: Vec<String> = files.iter().map(|f| f.to_string()).collect();
+    outputs.extend((0..2).map(|k| format!("vtk/grains_{k:05}.vtp")));
+    outputs.push("vtk/grains.pvd".into());
+    Ok((results, outputs))
+}
+
+fn biot_chart(r: &BiotResult) -> LineChart {
+    let curve = |f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
+        (0..r.dry.len()).map(|k| (r.dry[k].strain, f(k) / 1e3)).collect()
+    };
+    LineChart {
+        title: format!(
+            "Undrained compaction: σ − b p recovers the dry curve (b = {:.3})",
+            r.fitted_biot
+        ),
+        x_label: "vertical strain ε_v [-]".into(),
+        y_label: "vertical stress [kPa]".into(),
+        series: vec![
+            ("dry".into(), curve(&|k| r.dry[k].vertical_stress)),
+            ("undrained, total".into(), curve(&|k| r.saturated[k].total_vertical_stress)),
+            (
+                "undrained, σ − b p".into(),
+                curve(&|k| {
+                    r.saturated[k].total_vertical_stress - r.fitted_biot * r.saturated[k].pressure
+                }),
+            ),
+            ("pore pressure".into(), curve(&|k| r.saturated[k].pressure)),
+        ],
     }
 }

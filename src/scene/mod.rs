@@ -22,7 +22,9 @@ pub use classify::{Classification, Group, Model, Regime, classify};
 pub use output_dir::OutputDir;
 pub use provenance::{git_revision, git_revision_in};
 pub use run::{RunSummary, run};
-pub use schema::{ConduitFlow, Domain, Fluids, Forcing, Hydrate, Scene, Sediment, State, need};
+pub use schema::{
+    ConduitFlow, Domain, Drainage, Fluids, Forcing, Hydrate, Scene, Sediment, State, need,
+};
 
 use serde::Deserialize;
 use std::fmt;

@@ -83,6 +83,9 @@ pub struct Sediment {
     /// Grain DEM: contact friction coefficient μ̄; default 0.5 [-].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction: Option<f64>,
+    /// Bulk modulus of the grains K_s (Eq 10, undrained compaction); default rigid [Pa].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grain_bulk_modulus: Option<Pressure>,
     /// Pore-scale disorder λ in (0, 1): throat apertures uniform in [1 − λ, 1 + λ] r̄ [-].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub disorder: Option<f64>,
@@ -135,6 +138,9 @@ pub struct Fluids {
     /// The gas EOS; default Duan 1992.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub eos: Option<EosKind>,
+    /// Water bulk modulus K_f (Eq 11); default 1e7 Pa, the report's undrained test (L340) [Pa].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub water_bulk_modulus: Option<Pressure>,
 }
 
 impl Fluids {
@@ -273,10 +279,29 @@ pub enum Forcing {
         /// Vertical strain at the end of the first loading [-].
         strain: f64,
         /// Unload to the consolidation stress and reload to 1.5 × `strain` (hysteresis);
-        /// default true.
+        /// default true. Dry only.
         #[serde(default)]
         unload: Option<bool>,
+        /// `"dry"` (default) or `"undrained"`: after consolidation (drained, p = 0) the sample
+        /// is sealed with a pore fluid and compacted, beside the same compaction dry, and the
+        /// Biot coefficient is fitted (L336–343).
+        #[serde(default)]
+        drainage: Option<Drainage>,
+        /// Contact-bond strength σ̄_c = τ̄_c, bonds made at the consolidated state; default none
+        /// [Pa].
+        #[serde(default)]
+        bond_strength: Option<Pressure>,
     },
+}
+
+/// Whether the pore fluid can leave a compacted sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Drainage {
+    /// No pore fluid (the skeleton alone).
+    Dry,
+    /// Sealed: the pore fluid is compressed with the sample.
+    Undrained,
 }
 
 /// `value`, or an error saying that the scene needs `key` for `purpose`.

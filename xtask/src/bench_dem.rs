@@ -163,17 +163,26 @@ fn lammps_available(deck: &Path) -> Result<(), String> {
     }
 }
 
-fn report(o: &Options, timings: &[Timing], lammps_note: &str) -> String {
+/// The 1-, 5- and 15-minute load averages from `/proc/loadavg` ("unknown" elsewhere).
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|| "unknown".into())
+}
+
+fn report(o: &Options, timings: &[Timing], lammps_note: &str, load: [&str; 2]) -> String {
     let mut s = format!(
         "# DEM settling benchmark\n\nThe peer problem (`../shared/peers/dem`): radii uniform in \
          [1, 5/3] cm, k_n = k_s = 1e7 N/m, μ̄ = 0.5, dashpots 2000/1000 s⁻¹, δt = 0.15 τ. \
          *settle*: {BASE} grains from a random packing (solid fraction 0.4, seed 12345) to the \
          peer's static criterion, each code from the same packing; *dense*: seep's settled bed \
          tiled side by side, both codes from the same grains, {} steps. Medians of {} \
-         interleaved repetitions, in particle-steps per second. {lammps_note}\n\n\
+         interleaved repetitions, in particle-steps per second. {lammps_note} Load average \
+         (1, 5, 15 min) {} at the start and {} at the end.\n\n\
          | case | N | code | workers | steps | particle-steps/s | speed-up | seep / LAMMPS |\n\
          |---|---|---|---|---|---|---|---|\n",
-        o.steps, o.repeat
+        o.steps, o.repeat, load[0], load[1]
     );
     let mut rows: Vec<(&str, usize)> = vec![("settle", BASE)];
     rows.extend(o.sizes.iter().map(|&n| ("dense", n)));
@@ -240,6 +249,7 @@ fn write(path: &Path, text: &str) -> Result<(), String> {
 /// Entry point of `cargo xtask bench-dem`.
 pub fn main(args: &[String], root: &Path) -> Result<(), String> {
     let o = parse(args, root)?;
+    let load_start = load_average();
     let lammps = if o.lammps { lammps_available(&o.deck) } else { Err("--no-lammps".into()) };
     let lammps_note = match &lammps {
         Ok(()) => {
@@ -298,7 +308,7 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
             }
         }
     }
-    let md = report(&o, &timings, &lammps_note);
+    let md = report(&o, &timings, &lammps_note, [&load_start, &load_average()]);
     let json = serde_json::to_string_pretty(&timings).map_err(|e| e.to_string())?;
     write(&o.out.join("dem.md"), &md)?;
     write(&o.out.join("dem.json"), &json)?;

@@ -1,19 +1,35 @@
 //! Checkpoint and restart: the whole assembly (grains, walls, contact history, bonds, ledger,
-//! step count) as JSON with round-trip floats, so a restarted run is bit-identical.
+//! step count), and a saturated assembly with its fluid network and pressures, as JSON with
+//! round-trip floats, so a restarted run is bit-identical.
 
 use crate::atomic_write::write_atomically;
-use crate::{Assembly, Error};
+use crate::{Assembly, Error, SaturatedAssembly};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 use std::path::Path;
+
+fn encode(value: &impl Serialize) -> Result<String, Error> {
+    serde_json::to_string(value).map_err(|e| Error::Checkpoint(e.to_string()))
+}
+
+fn decode<T: DeserializeOwned>(json: &str) -> Result<T, Error> {
+    serde_json::from_str(json).map_err(|e| Error::Checkpoint(e.to_string()))
+}
+
+fn read(path: &Path) -> Result<String, Error> {
+    std::fs::read_to_string(path)
+        .map_err(|e| Error::Io { path: path.display().to_string(), reason: e.to_string() })
+}
 
 impl Assembly {
     /// Encodes the assembly as JSON (floats round-trip exactly).
     pub fn to_checkpoint(&self) -> Result<String, Error> {
-        serde_json::to_string(self).map_err(|e| Error::Checkpoint(e.to_string()))
+        encode(self)
     }
 
     /// Decodes an assembly written by [`Assembly::to_checkpoint`].
     pub fn from_checkpoint(json: &str) -> Result<Assembly, Error> {
-        serde_json::from_str(json).map_err(|e| Error::Checkpoint(e.to_string()))
+        decode(json)
     }
 
     /// Writes a checkpoint file (temporary file + rename).
@@ -23,9 +39,7 @@ impl Assembly {
 
     /// Reads a checkpoint file.
     pub fn load_checkpoint(path: &Path) -> Result<Assembly, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Io { path: path.display().to_string(), reason: e.to_string() })?;
-        Assembly::from_checkpoint(&text)
+        Assembly::from_checkpoint(&read(path)?)
     }
 
     /// A hash of the exact bits of every grain's position, velocity, angle and spin (FNV-1a).
@@ -45,5 +59,29 @@ impl Assembly {
             }
         }
         h
+    }
+}
+
+impl SaturatedAssembly {
+    /// Encodes grains, fluid network, pressures and coupling as JSON (floats round-trip
+    /// exactly; the fluid's cached stability limit and factorisation are recomputed, with the
+    /// same bits).
+    pub fn to_checkpoint(&self) -> Result<String, Error> {
+        encode(self)
+    }
+
+    /// Decodes a saturated assembly written by [`SaturatedAssembly::to_checkpoint`].
+    pub fn from_checkpoint(json: &str) -> Result<SaturatedAssembly, Error> {
+        decode(json)
+    }
+
+    /// Writes a checkpoint file (temporary file + rename).
+    pub fn save_checkpoint(&self, path: &Path) -> Result<(), Error> {
+        write_atomically(path, self.to_checkpoint()?.as_bytes())
+    }
+
+    /// Reads a checkpoint file.
+    pub fn load_checkpoint(path: &Path) -> Result<SaturatedAssembly, Error> {
+        SaturatedAssembly::from_checkpoint(&read(path)?)
     }
 }

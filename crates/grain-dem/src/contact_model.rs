@@ -92,7 +92,8 @@ pub(crate) struct ContactForce {
     pub normal: f64,
     /// Tangential force on grain i along t (on j it is opposite) [N].
     pub tangential: f64,
-    /// Elastic energy stored in the springs after the step [J].
+    /// Elastic energy stored in the springs after the step, filled in by the caller when it
+    /// needs it ([`ContactModel::elastic_energy`]) [J].
     pub elastic: f64,
     /// The normal dashpot's share of `normal` [N].
     pub normal_dashpot: f64,
@@ -221,7 +222,15 @@ impl ContactModel {
         (self.bond_normal_strength * 2.0 * radius, self.bond_shear_strength * 2.0 * radius)
     }
 
+    /// Elastic energy ½ k_n U_n² + ½ k_s ξ² of a touching (or bonded) contact with overlap
+    /// `overlap` [m] and shear-spring displacement `shear` [m] [J].
+    #[inline(always)]
+    pub(crate) fn elastic_energy(&self, overlap: f64, shear: f64) -> f64 {
+        0.5 * (self.normal_stiffness * overlap * overlap + self.shear_stiffness * shear * shear)
+    }
+
     /// Evaluates the contact for one step of length `dt`, updating its history.
+    #[inline(always)]
     pub(crate) fn force(&self, kin: Kinematics, state: &mut ContactState, dt: f64) -> ContactForce {
         let mut out = ContactForce {
             friction_loss: state.deferred_slip_work(kin.tangential_velocity, dt),
@@ -283,7 +292,6 @@ impl ContactModel {
         state.shear = xi;
         out.normal = normal;
         out.tangential = tangential;
-        out.elastic = 0.5 * (kn * kin.overlap * kin.overlap + ks * xi * xi);
         out.normal_dashpot = damp_n;
         out.tangential_dashpot = tangential_dashpot;
         out.friction_loss += friction_loss;

@@ -1,6 +1,7 @@
 //! Area of the part of a disk inside a triangle (or any simple polygon), exact: the sum over
 //! the edges of the signed area of disk ∩ (centre, edge) triangles, each split where the edge
-//! crosses the circle into straight pieces (inside) and circular sectors (outside).
+//! crosses the circle into straight pieces (inside) and circular sectors (outside); and the
+//! lens where two disks overlap.
 
 /// Signed area of disk(0, r) ∩ triangle(0, p, q): positive when p → q turns anticlockwise.
 fn centred_wedge_area(p: [f64; 2], q: [f64; 2], r: f64) -> f64 {
@@ -49,6 +50,24 @@ pub(crate) fn disk_polygon_area(centre: [f64; 2], radius: f64, vertices: &[[f64;
     sum.abs()
 }
 
+/// Area of the lens where two disks of radii `r1`, `r2` [m] at centre distance `d` [m] overlap
+/// (0 when apart) [m²].
+pub(crate) fn lens_area(r1: f64, r2: f64, d: f64) -> f64 {
+    if d >= r1 + r2 {
+        return 0.0;
+    }
+    let (small, large) = (r1.min(r2), r1.max(r2));
+    if d <= large - small {
+        return std::f64::consts::PI * small * small;
+    }
+    // Two circular segments cut by the common chord.
+    let segment = |r: f64, other: f64| {
+        let half_angle = ((d * d + r * r - other * other) / (2.0 * d * r)).clamp(-1.0, 1.0).acos();
+        r * r * (half_angle - half_angle.sin() * half_angle.cos())
+    };
+    segment(r1, r2) + segment(r2, r1)
+}
+
 /// Signed area of a triangle, positive when anticlockwise [m²].
 pub(crate) fn triangle_area(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
@@ -58,6 +77,28 @@ pub(crate) fn triangle_area(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn lens_of_two_overlapping_disks() {
+        // Equal disks at d = r: twice the segment of half-angle 60°, 2 r² (π/3 − √3/4).
+        let r = 0.01;
+        let exact = 2.0 * r * r * (PI / 3.0 - 3f64.sqrt() / 4.0);
+        assert!((lens_area(r, r, r) / exact - 1.0).abs() < 1e-12);
+        assert!(lens_area(r, r, 2.0 * r) == 0.0);
+        assert!((lens_area(r, 3.0 * r, 1.5 * r) - PI * r * r).abs() < 1e-15);
+        // A quadrature of the overlap of r and 1.5 r at d = 2 r.
+        let (r2, d) = (1.5 * r, 2.0 * r);
+        let n = 4000;
+        let h = 2.0 * r / n as f64;
+        let mut q = 0.0;
+        for i in 0..n {
+            let x = -r + (i as f64 + 0.5) * h;
+            let y1 = (r * r - x * x).sqrt();
+            let y2 = (r2 * r2 - (x - d) * (x - d)).max(0.0).sqrt();
+            q += 2.0 * y1.min(y2) * h;
+        }
+        assert!((lens_area(r, r2, d) / q - 1.0).abs() < 1e-4, "{} vs {q}", lens_area(r, r2, d));
+    }
 
     #[test]
     fn small_disk_at_a_vertex_is_a_sector() {

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 /// Energies of the assembly at the last step (cumulative terms since the run began).
 ///
 /// ```text
-/// balance:  (E_kin + E_rot + E_el + E_grav) − E_0  =  W_walls − D_damping − D_friction + imbalance
+/// balance:  (E_kin + E_rot + E_el + E_grav) − E_0  =  W_walls + W_ext − D_damping − D_friction + imbalance
 /// ```
 /// The imbalance is the integrator's error: O(δt²) and bounded when the step is stable, growing
 /// without bound when it is not (used by the instability detector).
@@ -22,6 +22,10 @@ pub struct EnergyLedger {
     pub gravitational: f64,
     /// Work done on the grains by moving walls since the start [J].
     pub wall_work: f64,
+    /// Work done on the grains by external forces (pore-fluid pressure forces, grain
+    /// compression with pore pressure) since the start [J].
+    #[serde(default)]
+    pub external_work: f64,
     /// Energy dissipated by the dashpots since the start [J].
     pub damping_loss: f64,
     /// Energy dissipated by Coulomb slip, opening contacts and broken bonds since the start [J].
@@ -37,9 +41,11 @@ impl EnergyLedger {
     pub fn mechanical(&self) -> f64 {
         self.kinetic + self.rotational + self.elastic + self.gravitational
     }
-    /// Stored − initial − wall work + dissipated: zero for an exact integrator [J].
+    /// Stored − initial − wall and external work + dissipated: zero for an exact integrator [J].
     pub fn imbalance(&self) -> f64 {
-        self.mechanical() - self.initial - self.wall_work + self.damping_loss + self.friction_loss
+        self.mechanical() - self.initial - self.wall_work - self.external_work
+            + self.damping_loss
+            + self.friction_loss
     }
     /// The energy that has flowed through the ledger, the scale the imbalance is judged on [J].
     pub fn throughput(&self) -> f64 {
@@ -50,6 +56,7 @@ impl EnergyLedger {
             + self.elastic
             + (self.gravitational - self.initial_gravitational).abs()
             + self.wall_work.abs()
+            + self.external_work.abs()
             + self.damping_loss
             + self.friction_loss
     }

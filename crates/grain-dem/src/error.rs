@@ -66,6 +66,15 @@ pub enum Error {
         /// The solver's message.
         reason: String,
     },
+    /// A triangle of the fluid network turned over as the grains moved: the domains no longer
+    /// tile the pore space and the network must be rebuilt.
+    #[error("fluid domain {domain}: the triangle of grains {grains:?} has turned over")]
+    NetworkInverted {
+        /// The domain (index in the network).
+        domain: usize,
+        /// Its triangle (grain storage indices).
+        grains: [usize; 3],
+    },
     /// A checkpoint could not be encoded or decoded.
     #[error("checkpoint: {0}")]
     Checkpoint(String),

@@ -1,7 +1,7 @@
 //! The backward-Euler pore-pressure system (D/δt + L) p⁺ = D p/δt + b on the fluid network,
 //! solved with faer's sparse Cholesky: the pattern (diagonal + interior throats) is fixed with
 //! the network, the symbolic factorisation is made once, and the numeric one is kept while the
-//! storage rate 1/δt stays the same (rigid grains, constant step).
+//! storage rate 1/δt and the geometry stay the same.
 
 use crate::Error;
 use crate::pore_flow::Operator;
@@ -67,6 +67,11 @@ impl ImplicitFluid {
             values,
             factor: None,
         })
+    }
+
+    /// The storage or the conductances changed (grains moved): refactorise at the next solve.
+    pub(crate) fn values_changed(&mut self) {
+        self.factor = None;
     }
 
     /// Solves (storage_rate D + L) x = rhs in place of `rhs` (storage_rate = 1/δt; 0 for the

@@ -39,6 +39,9 @@ pub struct Grains {
     /// The dissipative part of `force` (dashpots, local damping) [N, N, N·m]: the energy
     /// ledger takes its work from the kicks, where it is exact.
     pub(crate) dissipative: Vec<[f64; 3]>,
+    /// A constant external force on each grain (pore-fluid pressure) [N]; empty when none.
+    #[serde(default)]
+    pub(crate) external: Vec<[f64; 2]>,
 }
 
 impl Grains {
@@ -74,6 +77,7 @@ impl Grains {
             spin: vec![0.0; n],
             force: vec![[0.0; 3]; n],
             dissipative: vec![[0.0; 3]; n],
+            external: Vec::new(),
         };
         grains.update_masses();
         Ok(grains)
@@ -107,6 +111,11 @@ impl Grains {
         self.velocity[k] = velocity;
         self.spin[k] = spin;
         Ok(())
+    }
+
+    /// The external force on grain `k` set by [`crate::Assembly::set_external_forces`] [N].
+    pub fn external_force(&self, k: usize) -> [f64; 2] {
+        self.external.get(k).copied().unwrap_or([0.0; 2])
     }
 
     /// Number of grains.
@@ -144,6 +153,14 @@ impl Grains {
     /// Centre of grain `k` [m].
     pub fn position(&self, k: usize) -> [f64; 2] {
         self.position[k]
+    }
+    /// Centres of all grains, by storage index [m].
+    pub fn positions(&self) -> &[[f64; 2]] {
+        &self.position
+    }
+    /// Radii of all grains, by storage index [m].
+    pub fn radii(&self) -> &[f64] {
+        &self.radius
     }
     /// Velocity of grain `k` [m/s].
     pub fn velocity(&self, k: usize) -> [f64; 2] {
@@ -208,5 +225,8 @@ impl Grains {
         self.spin = take(&self.spin, &order);
         self.force = take(&self.force, &order);
         self.dissipative = take(&self.dissipative, &order);
+        if !self.external.is_empty() {
+            self.external = take(&self.external, &order);
+        }
     }
 }

@@ -13,8 +13,6 @@ pub(crate) struct PairForce {
     pub force: [f64; 2],
     /// Tangential force along t; torque on i is r_i·this and on j r_j·this [N].
     pub tangential: f64,
-    /// Normal force, repulsive positive [N].
-    pub normal: f64,
     /// The dashpots' share of the force on grain i [N, N] and of the tangential force [N].
     pub dissipative: [f64; 3],
     /// Whether the pair touches (or is bonded).

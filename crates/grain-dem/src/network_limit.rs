@@ -88,48 +88,54 @@ impl<'a> Network<'a> {
     ) -> Self {
         let (kn, ks) = (model.normal_stiffness(), model.shear_stiffness());
         let (gn, gt) = (model.normal_damping(), model.shear_damping());
-        let mut contacts = 0;
-        let links: Vec<PairLink> = (0..neighbours.i.len())
-            .map(|p| {
-                let (a, b) = (neighbours.i[p] as usize, neighbours.j[p] as usize);
-                let (pa, pb) = (grains.position[a], grains.position[b]);
-                let (dx, dy) = (pb[0] - pa[0], pb[1] - pa[1]);
-                let d2 = dx * dx + dy * dy;
-                let reach = grains.radius[a] + grains.radius[b];
-                if (d2 >= reach * reach && !neighbours.state[p].bonded) || d2 == 0.0 {
-                    return PairLink::default();
-                }
-                contacts += 1;
-                let d = d2.sqrt();
-                let (ma, mb) = (grains.mass[a], grains.mass[b]);
-                let m_eff = ma * mb / (ma + mb);
-                PairLink {
-                    normal: [dx / d, dy / d],
-                    stiffness: [kn, ks],
-                    damping: [gn * m_eff, gt * m_eff],
-                }
-            })
-            .collect();
+        let link = |p: usize| {
+            let (a, b) = (neighbours.i[p] as usize, neighbours.j[p] as usize);
+            let (pa, pb) = (grains.position[a], grains.position[b]);
+            let (dx, dy) = (pb[0] - pa[0], pb[1] - pa[1]);
+            let d2 = dx * dx + dy * dy;
+            let reach = grains.radius[a] + grains.radius[b];
+            if (d2 >= reach * reach && !neighbours.state[p].bonded) || d2 == 0.0 {
+                return PairLink::default();
+            }
+            let d = d2.sqrt();
+            let (ma, mb) = (grains.mass[a], grains.mass[b]);
+            let m_eff = ma * mb / (ma + mb);
+            PairLink {
+                normal: [dx / d, dy / d],
+                stiffness: [kn, ks],
+                damping: [gn * m_eff, gt * m_eff],
+            }
+        };
+        let links: Vec<PairLink> = if parallel {
+            (0..neighbours.i.len()).into_par_iter().with_min_len(CHUNK).map(link).collect()
+        } else {
+            (0..neighbours.i.len()).map(link).collect()
+        };
         let w = walls.walls();
-        let wall_touch: Vec<u8> = (0..grains.len())
-            .map(|k| {
-                let ([x, y], r) = (grains.position[k], grains.radius[k]);
-                let overlaps = [
-                    r - (x - w[0].position),
-                    r - (w[1].position - x),
-                    r - (y - w[2].position),
-                    r - (w[3].position - y),
-                ];
-                let mut bits = 0u8;
-                for (side, u) in overlaps.iter().enumerate() {
-                    if w[side].active && *u > 0.0 {
-                        bits |= 1 << side;
-                        contacts += 1;
-                    }
+        let touch = |k: usize| {
+            let ([x, y], r) = (grains.position[k], grains.radius[k]);
+            let overlaps = [
+                r - (x - w[0].position),
+                r - (w[1].position - x),
+                r - (y - w[2].position),
+                r - (w[3].position - y),
+            ];
+            let mut bits = 0u8;
+            for (side, u) in overlaps.iter().enumerate() {
+                if w[side].active && *u > 0.0 {
+                    bits |= 1 << side;
                 }
-                bits
-            })
-            .collect();
+            }
+            bits
+        };
+        let wall_touch: Vec<u8> = if parallel {
+            (0..grains.len()).into_par_iter().with_min_len(CHUNK).map(touch).collect()
+        } else {
+            (0..grains.len()).map(touch).collect()
+        };
+        let pair_contacts = links.iter().filter(|l| l.stiffness != [0.0, 0.0]).count();
+        let wall_contacts: usize = wall_touch.iter().map(|b| b.count_ones() as usize).sum();
+        let contacts = pair_contacts + wall_contacts;
         Network {
             grains,
             neighbours,

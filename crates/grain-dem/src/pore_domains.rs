@@ -6,14 +6,15 @@
 //! gap d, pore-centre distance L_j and conductance C_j (Eq 9, capillary-core's collapsed-3D
 //! geometry of Appendix A).
 
-use crate::disk_triangle_area::{disk_polygon_area, triangle_area};
+use crate::disk_triangle_area::{disk_polygon_area, lens_area, triangle_area};
 use crate::{Assembly, Error, FluidProperties, OUT_OF_PLANE_WIDTH, Side};
 use capillary_core::ThroatGeometry;
 use seep_core::{Allowed, require};
+use serde::{Deserialize, Serialize};
 use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
 
 /// How triangles are merged into fluid domains.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DomainMerging {
     /// A domain whose pore area is below this fraction of r̄² (r̄ the mean grain radius) is
     /// merged into the neighbour across its widest throat; three touching equal disks leave
@@ -21,9 +22,11 @@ pub struct DomainMerging {
     pub sliver_fraction: f64,
     /// Two triangles whose common edge has a gap above this fraction of the pair's mean radius
     /// are one pore body (infinite: never) [-].
+    #[serde(with = "crate::serde_nonfinite")]
     pub open_gap_fraction: f64,
     /// Boundary triangles with a circumradius above this many mean radii are space outside the
     /// pack and removed, repeatedly (an alpha shape; infinite: keep the convex hull) [-].
+    #[serde(with = "crate::serde_nonfinite")]
     pub peel_radius: f64,
     /// Largest extent of a pore body joined across open edges: the diagonal of the bounding box
     /// of its grain centres, in mean grain radii [-].
@@ -49,7 +52,7 @@ impl DomainMerging {
 }
 
 /// One fluid domain: a triangle of grain centres, or several merged ones.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PoreDomain {
     /// Pore centre: the area-weighted centroid of its triangles [m].
     pub centre: [f64; 2],
@@ -64,7 +67,7 @@ pub struct PoreDomain {
 }
 
 /// Where the far end of a throat is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ThroatEnd {
     /// Another fluid domain (its index).
     Domain(usize),
@@ -73,7 +76,7 @@ pub enum ThroatEnd {
 }
 
 /// A throat: the opening between two grains (a triangle edge) joining two pore bodies.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Throat {
     /// The two grains that define it (storage indices).
     pub grains: [usize; 2],
@@ -97,13 +100,16 @@ impl Throat {
 }
 
 /// The fluid network of a grain assembly.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PoreNetwork {
     domains: Vec<PoreDomain>,
     throats: Vec<Throat>,
     fluid: FluidProperties,
     merging: DomainMerging,
     merged_triangles: usize,
+    /// Positions of the walls whose fluid strips belong to the boundary domains, in
+    /// [`Side::ALL`] order (None: no wall, no strip) [m].
+    walls: [Option<f64>; 4],
 }
 
 #[derive(Clone, Copy)]
@@ -133,11 +139,35 @@ fn find(parent: &mut [usize], mut k: usize) -> usize {
     k
 }
 
+/// Triangle area less the grains inside; the lens of two overlapping corner grains, counted by
+/// both, is given back (half of it lies on each side of their common edge).
 fn pore_area(tri: [usize; 3], positions: &[[f64; 2]], radii: &[f64]) -> f64 {
     let v = tri.map(|g| positions[g]);
     let area = triangle_area(v[0], v[1], v[2]).abs();
     let solid: f64 = tri.iter().map(|&g| disk_polygon_area(positions[g], radii[g], &v)).sum();
-    area - solid
+    let lenses: f64 = (0..3)
+        .map(|k| {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            0.5 * lens_area(radii[a], radii[b], distance(positions[a], positions[b]))
+        })
+        .sum();
+    area - solid + lenses
+}
+
+/// Area of the part of a disk of radius `r` beyond a line it overlaps by `u` (0 when apart)
+/// [m²].
+fn circular_segment(r: f64, u: f64) -> f64 {
+    if u <= 0.0 {
+        return 0.0;
+    }
+    let h = (r - u).max(-r);
+    r * r * (h / r).clamp(-1.0, 1.0).acos() - h * (r * r - h * h).max(0.0).sqrt()
+}
+
+/// The positions of the assembly's active walls in [`Side::ALL`] order [m].
+pub(crate) fn wall_positions(assembly: &Assembly) -> [Option<f64>; 4] {
+    let w = assembly.walls().walls();
+    std::array::from_fn(|k| w[k].active.then_some(w[k].position))
 }
 
 fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -253,12 +283,94 @@ fn peel_open_hull(
 }
 
 impl PoreNetwork {
-    /// The network of the grains of `assembly` as they are, with the default sliver merging.
+    /// The network of the grains of `assembly` as they are, with the default merging, and the
+    /// fluid between the pack and the assembly's walls: each boundary domain also holds the
+    /// strip between its boundary edge and the wall that edge faces (see
+    /// [`PoreNetwork::set_walls`]).
     pub fn from_assembly(assembly: &Assembly, fluid: FluidProperties) -> Result<Self, Error> {
-        let g = assembly.grains();
-        let positions: Vec<[f64; 2]> = (0..g.len()).map(|k| g.position(k)).collect();
-        let radii: Vec<f64> = (0..g.len()).map(|k| g.radius(k)).collect();
-        PoreNetwork::new(&positions, &radii, fluid, DomainMerging::DEFAULT)
+        let (positions, radii) = (assembly.grains().positions(), assembly.grains().radii());
+        let mut network = PoreNetwork::new(positions, radii, fluid, DomainMerging::DEFAULT)?;
+        network.set_walls(wall_positions(assembly));
+        network.update_geometry(positions, radii)?;
+        Ok(network)
+    }
+
+    /// Gives the fluid between the pack and the walls at `walls` (positions in [`Side::ALL`]
+    /// order, None: no wall) to the boundary domains from the next
+    /// [`PoreNetwork::update_geometry`] on. With all four walls the volume is exact — box area
+    /// less the network's triangles less the grain area outside them (and beyond the walls) —
+    /// and shared among the boundary edges in proportion to the quadrilateral from each edge to
+    /// its projection on the wall it faces, less its two grains' parts; with a wall missing
+    /// each edge gets its quadrilateral. In a sealed box this fluid is compressed by a moving
+    /// wall and pushes back on the boundary grains.
+    pub fn set_walls(&mut self, walls: [Option<f64>; 4]) {
+        self.walls = walls;
+    }
+
+    /// Adds the wall fluid of [`PoreNetwork::set_walls`] to the boundary domains' volumes.
+    fn add_wall_strips(&mut self, positions: &[[f64; 2]], radii: &[f64]) {
+        let mut strips = Vec::new();
+        for (k, t) in self.throats.iter().enumerate() {
+            let ThroatEnd::Boundary(side) = t.other else { continue };
+            let Some(wall) = self.walls[side.index()] else { continue };
+            let [a, b] = t.grains;
+            let project = |p: [f64; 2]| match side {
+                Side::Left | Side::Right => [wall, p[1]],
+                Side::Bottom | Side::Top => [p[0], wall],
+            };
+            let (pa, pb) = (positions[a], positions[b]);
+            let mut quad = [pa, pb, project(pb), project(pa)];
+            let signed = 0.5
+                * (0..4)
+                    .map(|k| {
+                        let (p, q) = (quad[k], quad[(k + 1) % 4]);
+                        p[0] * q[1] - q[0] * p[1]
+                    })
+                    .sum::<f64>();
+            if signed < 0.0 {
+                quad.reverse();
+            }
+            let solid = disk_polygon_area(pa, radii[a], &quad)
+                + disk_polygon_area(pb, radii[b], &quad)
+                - 0.5 * lens_area(radii[a], radii[b], distance(pa, pb));
+            strips.push((k, (signed.abs() - solid).max(0.0)));
+        }
+        let total: f64 = strips.iter().map(|s| s.1).sum();
+        let scale = match self.exterior_area(positions, radii) {
+            Some(exterior) if total > 0.0 => exterior.max(0.0) / total,
+            _ => 1.0,
+        };
+        for (k, strip) in strips {
+            let d = self.throats[k].domain;
+            self.domains[d].volume += scale * strip * OUT_OF_PLANE_WIDTH;
+        }
+    }
+
+    /// Fluid area between the network and a closed box: box − triangles − grain area outside
+    /// the triangles and inside the walls (None unless all four walls are set) [m²].
+    fn exterior_area(&self, positions: &[[f64; 2]], radii: &[f64]) -> Option<f64> {
+        let [Some(x0), Some(x1), Some(y0), Some(y1)] = self.walls else { return None };
+        let mut grain_outside: f64 = positions
+            .iter()
+            .zip(radii)
+            .map(|(p, &r)| {
+                let beyond = [p[0] - x0, x1 - p[0], p[1] - y0, y1 - p[1]]
+                    .iter()
+                    .map(|&h| circular_segment(r, r - h))
+                    .sum::<f64>();
+                std::f64::consts::PI * r * r - beyond
+            })
+            .sum();
+        let mut triangles = 0.0;
+        for dom in &self.domains {
+            for &t in &dom.triangles {
+                let v = t.map(|g| positions[g]);
+                triangles += triangle_area(v[0], v[1], v[2]).abs();
+                grain_outside -=
+                    t.iter().map(|&g| disk_polygon_area(positions[g], radii[g], &v)).sum::<f64>();
+            }
+        }
+        Some((x1 - x0) * (y1 - y0) - triangles - grain_outside)
     }
 
     /// The network of grains at `positions` [m] with `radii` [m] (grain indices are the slice
@@ -448,8 +560,14 @@ impl PoreNetwork {
             tri_domain[t] = d;
             domains[d].triangles.push(triangles[t]);
         }
-        let mut network =
-            PoreNetwork { domains, throats: Vec::new(), fluid, merging, merged_triangles: merged };
+        let mut network = PoreNetwork {
+            domains,
+            throats: Vec::new(),
+            fluid,
+            merging,
+            merged_triangles: merged,
+            walls: [None; 4],
+        };
         network.measure_domains(positions, radii)?;
         for e in &edges {
             let [a, b] = e.grains;
@@ -532,7 +650,8 @@ impl PoreNetwork {
     }
 
     /// Moves the network with the grains (same domains and throats) and returns the change of
-    /// every pore volume, δV_p for Eq 11 [m³].
+    /// every pore volume, δV_p for Eq 11 [m³]; [`Error::NetworkInverted`] when a triangle has
+    /// turned over (the network must be rebuilt).
     pub fn update_geometry(
         &mut self,
         positions: &[[f64; 2]],
@@ -546,9 +665,20 @@ impl PoreNetwork {
                 radii.len()
             )));
         }
+        // The triangles are stored anticlockwise; one turned over means the grains have
+        // rearranged and the domains no longer describe the pore space.
+        for (d, dom) in self.domains.iter().enumerate() {
+            for t in &dom.triangles {
+                let v = t.map(|g| positions[g]);
+                if triangle_area(v[0], v[1], v[2]) <= 0.0 {
+                    return Err(Error::NetworkInverted { domain: d, grains: *t });
+                }
+            }
+        }
         let before: Vec<f64> = self.domains.iter().map(|d| d.volume).collect();
         self.measure_domains(positions, radii)?;
         self.measure_throats(positions, radii)?;
+        self.add_wall_strips(positions, radii);
         Ok(self.domains.iter().zip(before).map(|(d, v)| d.volume - v).collect())
     }
 

@@ -1,17 +1,19 @@
 //! Pore-pressure evolution on a fluid network (seed L142–194): throat flow Eq 8, the pressure
 //! update Eq 11 with −δV_p from grain motion, explicit stepping checked against the network's
-//! stability limit (Eq 12–14), a backward-Euler step for rigid grains (faer sparse Cholesky),
+//! stability limit (Eq 12–14), a backward-Euler step (faer sparse Cholesky),
 //! drained or sealed sides, and the fluid volume balance of every step.
 
 use crate::fluid_implicit::ImplicitFluid;
+use crate::pressure_forces::grain_compression_storage;
 use crate::{Error, FluidStabilityLimit, PoreNetwork, Side, StepCheck, ThroatEnd};
 use seep_core::{Allowed, require};
+use serde::{Deserialize, Serialize};
 
 /// Pressures beyond this multiple of the scale of the problem count as a blow-up [-].
 const DIVERGENCE_FACTOR: f64 = 1e3;
 
 /// What a side of the box does to the fluid.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum FluidBoundary {
     /// Drained to a reservoir at this pressure [Pa].
     Drained(f64),
@@ -79,7 +81,7 @@ impl Operator {
 /// A domain with a boundary edge facing a drained side is a *boundary domain* held at that side's
 /// pressure (the first drained side in [`Side::ALL`] order when it faces several); every
 /// other domain is free and follows Eq 11. Sealed sides pass no flow.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PoreFluid {
     network: PoreNetwork,
     boundary: [FluidBoundary; 4],
@@ -92,8 +94,17 @@ pub struct PoreFluid {
     steps: u64,
     stability_fraction: f64,
     pressure_scale: f64,
+    /// Recomputed after a restart (the same bits: Lanczos from a fixed start vector).
+    #[serde(skip)]
     limit: Option<FluidStabilityLimit>,
+    /// Refactorised after a restart (the same values give the same factor).
+    #[serde(skip)]
     implicit: Option<ImplicitFluid>,
+    /// K_s of Eq 10 when the grains compress with the pressure (infinite: rigid) [Pa].
+    #[serde(with = "crate::serde_nonfinite")]
+    solid_bulk_modulus: f64,
+    /// Per domain: ∂V_p/∂p from the compression of its grains [m³/Pa].
+    grain_storage: Vec<f64>,
 }
 
 impl PoreFluid {
@@ -118,6 +129,8 @@ impl PoreFluid {
             pressure_scale: 0.0,
             limit: None,
             implicit: None,
+            solid_bulk_modulus: f64::INFINITY,
+            grain_storage: vec![0.0; n],
         };
         for side in Side::ALL {
             fluid.set_boundary(side, boundary[side.index()])?;
@@ -234,7 +247,13 @@ impl PoreFluid {
 
     pub(crate) fn operator(&self) -> Operator {
         let k_f = self.network.fluid().bulk_modulus;
-        let storage = self.network.domains().iter().map(|d| d.volume / k_f).collect();
+        let storage = self
+            .network
+            .domains()
+            .iter()
+            .zip(&self.grain_storage)
+            .map(|(d, s)| d.volume / k_f + s)
+            .collect();
         let held: Vec<bool> = self.held.iter().map(Option::is_some).collect();
         let mut links = Vec::new();
         let mut drains = Vec::new();
@@ -283,9 +302,62 @@ impl PoreFluid {
         radii: &[f64],
     ) -> Result<Vec<f64>, Error> {
         let dv = self.network.update_geometry(positions, radii)?;
+        if self.solid_bulk_modulus.is_finite() {
+            self.grain_storage =
+                grain_compression_storage(&self.network, positions, radii, self.solid_bulk_modulus);
+        }
         self.limit = None;
-        self.implicit = None;
+        // Same domains and throats: the pattern and its symbolic factorisation stay.
+        if let Some(solver) = self.implicit.as_mut() {
+            solver.values_changed();
+        }
         Ok(dv)
+    }
+
+    /// Grains of bulk modulus `solid_bulk_modulus` K_s that compress with the pressure around
+    /// them (Eq 10), r = r₀ (1 − p/(3K_s)): the network keeps the grains at their reference radii
+    /// r₀ (`radii`, at zero pressure) and each domain gains the storage ∂V_p/∂p of its grains'
+    /// compression, so the pressure and the radii are advanced together
+    /// ([`crate::grain_compression_storage`]). Infinite: rigid grains [Pa].
+    pub fn set_grain_compressibility(
+        &mut self,
+        solid_bulk_modulus: f64,
+        positions: &[[f64; 2]],
+        radii: &[f64],
+    ) -> Result<(), Error> {
+        if solid_bulk_modulus.is_nan() || solid_bulk_modulus <= 0.0 {
+            return Err(Error::InvalidInput(format!(
+                "solid_bulk_modulus {solid_bulk_modulus} Pa must be > 0 (infinite: rigid grains)"
+            )));
+        }
+        self.solid_bulk_modulus = solid_bulk_modulus;
+        self.grain_storage = if solid_bulk_modulus.is_finite() {
+            grain_compression_storage(&self.network, positions, radii, solid_bulk_modulus)
+        } else {
+            vec![0.0; self.pressure.len()]
+        };
+        self.limit = None;
+        if let Some(solver) = self.implicit.as_mut() {
+            solver.values_changed();
+        }
+        Ok(())
+    }
+
+    /// K_s of Eq 10 (infinite: rigid grains) [Pa].
+    pub fn solid_bulk_modulus(&self) -> f64 {
+        self.solid_bulk_modulus
+    }
+
+    /// Moves the network with the grains and the walls (the wall strips of
+    /// [`PoreNetwork::set_walls`]) and returns δV_p per domain [m³].
+    pub fn move_grains_and_walls(
+        &mut self,
+        positions: &[[f64; 2]],
+        radii: &[f64],
+        walls: [Option<f64>; 4],
+    ) -> Result<Vec<f64>, Error> {
+        self.network.set_walls(walls);
+        self.move_grains(positions, radii)
     }
 
     fn check_volume_change(&self, volume_change: Option<&[f64]>) -> Result<(), Error> {
@@ -375,7 +447,20 @@ impl PoreFluid {
     /// the flows of Eq 8 at the new pressures. Unconditionally stable; the factorisation is kept
     /// while δt, the geometry and the boundary conditions stay the same.
     pub fn step_implicit(&mut self, dt: f64) -> Result<StepBalance, Error> {
+        self.step_implicit_moving(dt, None)
+    }
+
+    /// One backward-Euler step of Eq 11 with `volume_change` δV_p per domain from grain motion
+    /// (see [`PoreFluid::move_grains`]; None: rigid grains):
+    /// (D/δt + L) p⁺ = D p/δt − δV_p/δt + b. After a move the numeric factorisation is redone
+    /// on the kept symbolic one.
+    pub fn step_implicit_moving(
+        &mut self,
+        dt: f64,
+        volume_change: Option<&[f64]>,
+    ) -> Result<StepBalance, Error> {
         require("dt", dt, "s", Allowed::POSITIVE)?;
+        self.check_volume_change(volume_change)?;
         let op = self.operator();
         if self.implicit.is_none() {
             self.implicit = Some(ImplicitFluid::new(self.network.domains().len(), &op.links)?);
@@ -385,6 +470,8 @@ impl PoreFluid {
         for (k, r) in rhs.iter_mut().enumerate() {
             if op.held[k] {
                 *r = old[k];
+            } else if let Some(dv) = volume_change {
+                *r -= dv[k] / dt;
             }
         }
         for &(i, t, p_b, _) in &op.drains {
@@ -398,6 +485,7 @@ impl PoreFluid {
         for (k, d) in op.storage.iter().enumerate() {
             if !op.held[k] {
                 balance.stored += d * (self.pressure[k] - old[k]);
+                balance.pore_volume_change += volume_change.map_or(0.0, |v| v[k]);
             }
         }
         for &(i, t, p_b, side) in &op.drains {

@@ -26,6 +26,12 @@ impl StaticCriterion {
     /// The peer deck's criterion: 1e-7 J per grain, not before 5000 steps.
     pub const PEER: StaticCriterion =
         StaticCriterion { kinetic_energy_per_grain: 1e-7, min_steps: 5000, max_steps: 2_000_000 };
+    /// Static under servo walls (isotropic consolidation of r_min = 1 cm grains): 1e-5 J per
+    /// grain, ~3e-4 of the elastic energy per grain at 20 kPa. The servo holds the kinetic
+    /// energy in a small limit cycle whose level depends on the trajectory's last bits (1.7e-6
+    /// to 4.4e-6 J per grain seen), so the 1e-6 J used before could fail for no physical reason.
+    pub const CONSOLIDATED: StaticCriterion =
+        StaticCriterion { kinetic_energy_per_grain: 1e-5, min_steps: 2000, max_steps: 400_000 };
 }
 
 /// The state a procedure ended in.

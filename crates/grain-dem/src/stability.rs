@@ -12,8 +12,10 @@ use serde::{Deserialize, Serialize};
 /// the contact count moves by more than [`CONTACT_CHANGE`] of its value at the last one, or of
 /// N/2 for sparser networks).
 pub const SAFETY_FACTOR: f64 = 0.9;
-/// Steps between two estimates of the network limit during a checked run.
-pub const RECOMPUTE_INTERVAL: u64 = 500;
+/// Steps between two estimates of the network limit during a checked run when the contact count
+/// has not moved by [`CONTACT_CHANGE`] (500 until the estimate's cost, 20 operator products,
+/// was measured at 4 % of a dense run; the count trigger is what follows a rearranging bed).
+pub const RECOMPUTE_INTERVAL: u64 = 2000;
 /// Relative change of the contact count that triggers a new estimate [-].
 pub const CONTACT_CHANGE: f64 = 0.05;
 

@@ -7,7 +7,7 @@ use crate::settling_problem::{DENSITY, GRAVITY};
 use crate::{
     Assembly, BoxWalls, Controls, DomainMerging, Error, FluidBoundary, FluidProperties,
     FluidStabilityLimit, Grains, OUT_OF_PLANE_WIDTH, Placement, PoreDomain, PoreFluid, PoreNetwork,
-    SettlingProblem, Side, StaticCriterion, StepCheck, settle,
+    SettlingProblem, Side, StaticCriterion, StepCheck, consolidate_isotropic, settle,
 };
 use seep_core::{Allowed, require};
 use seep_core::{consolidation_inflow, consolidation_outflow, consolidation_pressure};
@@ -57,6 +57,9 @@ pub struct UniaxialFlowTest {
     /// Domains whose centres lie within this many mean grain diameters of the lowest (highest)
     /// grain centre are held at the bottom (top) pressure, besides those facing the hull [-].
     pub boundary_margin: f64,
+    /// Isotropic stress the settled bed is consolidated to between four frictionless walls
+    /// before the test (0: the settled bed as it lies) [Pa].
+    pub confining_stress: f64,
 }
 
 /// Flow rates at one record time.
@@ -137,7 +140,7 @@ pub struct UniaxialFlowResult {
     pub profile_error: f64,
     /// Largest per-step |imbalance| / throughput of the fluid volume balance [-].
     pub mass_balance: f64,
-    /// Wall time of settling the bed [s].
+    /// Wall time of settling (and consolidating) the bed [s].
     pub settle_seconds: f64,
     /// Wall time of the fluid run (network, steady state, transient and comparisons) [s].
     pub flow_seconds: f64,
@@ -161,6 +164,7 @@ impl UniaxialFlowTest {
             stepping: FluidStepping::Implicit { steps_per_sample: 10 },
             boundary_margin: 1.0,
             merging: DomainMerging::DEFAULT,
+            confining_stress: 1e5,
         }
     }
 
@@ -217,6 +221,28 @@ impl UniaxialFlowTest {
         Ok(a)
     }
 
+    /// The bed of the test: the settled bed consolidated isotropically to `confining_stress`
+    /// between four frictionless walls, gravity off (the state the report's undrained test
+    /// starts from, L337), or the settled bed when `confining_stress` is 0.
+    pub fn bed(&self) -> Result<Assembly, Error> {
+        require("confining_stress", self.confining_stress, "Pa", Allowed::NON_NEGATIVE)?;
+        let mut bed = self.settled_bed()?;
+        if self.confining_stress > 0.0 {
+            bed.set_gravity(0.0)?;
+            bed.set_model(SettlingProblem::model()?.with_wall_friction(0.0)?);
+            // Static under the servo at r_min = 1 cm, scaled with the grain weight × size.
+            let scale = (self.min_radius / 0.01).powi(3);
+            let c = StaticCriterion::CONSOLIDATED;
+            let criterion = StaticCriterion {
+                kinetic_energy_per_grain: c.kinetic_energy_per_grain * scale,
+                ..c
+            };
+            let speed = 5.0 * self.min_radius;
+            consolidate_isotropic(&mut bed, self.confining_stress, 0.01, speed, criterion)?;
+        }
+        Ok(bed)
+    }
+
     /// A homogeneous reference pack: `grains` equal disks of the mean radius 4/3 r_min on a
     /// hexagonal lattice (rows along x, gaps of r_min/20, a 1e-2 r_min jitter so that the
     /// Delaunay triangulation is unique), as many columns as fit the width; no gravity.
@@ -251,7 +277,7 @@ impl UniaxialFlowTest {
     /// Settles the bed and runs the flow test on it.
     pub fn run(&self) -> Result<UniaxialFlowResult, Error> {
         let start = Instant::now();
-        let bed = self.settled_bed()?;
+        let bed = self.bed()?;
         let settle_seconds = start.elapsed().as_secs_f64();
         let mut result = self.run_on(&bed)?;
         result.settle_seconds = settle_seconds;
@@ -262,10 +288,8 @@ impl UniaxialFlowTest {
     pub fn run_on(&self, bed: &Assembly) -> Result<UniaxialFlowResult, Error> {
         self.validated()?;
         let start = Instant::now();
-        let g = bed.grains();
-        let positions: Vec<[f64; 2]> = (0..g.len()).map(|k| g.position(k)).collect();
-        let radii: Vec<f64> = (0..g.len()).map(|k| g.radius(k)).collect();
-        let network = PoreNetwork::new(&positions, &radii, self.fluid, self.merging)?;
+        let (positions, radii) = (bed.grains().positions(), bed.grains().radii());
+        let network = PoreNetwork::new(positions, radii, self.fluid, self.merging)?;
         let dp = self.pressure_step;
         let boundary = [
             FluidBoundary::Sealed,
@@ -371,9 +395,8 @@ impl UniaxialFlowTest {
             let pores: Vec<[f64; 3]> = (0..domains.len())
                 .filter(|&k| fluid.held_by(k).is_none())
                 .map(|k| {
-                    let exact = domain_mean(&domains[k], &positions, |y| {
-                        consolidation_pressure(xi(y), tau)
-                    });
+                    let exact =
+                        domain_mean(&domains[k], positions, |y| consolidation_pressure(xi(y), tau));
                     [xi(domains[k].centre[1]), p[k] / dp, exact]
                 })
                 .collect();

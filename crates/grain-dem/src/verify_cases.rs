@@ -99,6 +99,12 @@ pub fn verification_cases() -> Vec<Case> {
             run: crate::verify_fluid_cases::fluid_stability,
         },
         Case {
+            name: "grain-dem/biot-undrained-compaction",
+            spec_id: "V3",
+            in_quick: true,
+            run: crate::verify_fluid_cases::biot_undrained_compaction,
+        },
+        Case {
             name: "grain-dem/fluid-mass-balance",
             spec_id: "V14",
             in_quick: true,
@@ -933,8 +939,7 @@ pub fn k0_test(n: usize, strain: f64) -> Result<Vec<CompactionPoint>, Error> {
     a.set_gravity(0.0)?;
     // Frictionless walls, as in an oedometer with lubricated walls: no shear on the walls.
     a.set_model(SettlingProblem::model()?.with_wall_friction(0.0)?);
-    let criterion =
-        StaticCriterion { kinetic_energy_per_grain: 1e-6, min_steps: 2000, max_steps: 400_000 };
+    let criterion = StaticCriterion::CONSOLIDATED;
     consolidate_isotropic(&mut a, 20e3, 0.01, 0.05, criterion)?;
     let speed = 0.02;
     let legs = [

@@ -1,11 +1,12 @@
 //! grain-dem's pore-fluid verification cases (issue #7): the uniaxial transient-flow test
 //! against Eq 22–24 (V1), permeability against grain size and c_v·K_f against porosity (V2),
-//! the explicit fluid step's stability limit (V13) and the per-step fluid volume balance (V14).
+//! the explicit fluid step's stability limit (V13), the per-step fluid volume balance (V14) and
+//! the undrained compaction's Biot coefficient (V3).
 
 use crate::{
     Assembly, BoxWalls, Controls, DomainMerging, Error, FluidBoundary, FluidProperties,
     FluidStepping, Grains, PROFILE_TIMES, PoreFluid, PoreNetwork, SettlingProblem, Side, StepCheck,
-    UniaxialFlowResult, UniaxialFlowTest, window_porosity,
+    UndrainedCompactionTest, UniaxialFlowResult, UniaxialFlowTest, window_porosity,
 };
 use seep_core::verification::{Chart, ChartKind, Mode, Outcome, Series};
 use seep_core::{consolidation_inflow, consolidation_outflow, consolidation_pressure};
@@ -16,10 +17,10 @@ fn text(e: Error) -> String {
     e.to_string()
 }
 
-/// The 1,000-grain bed of the report's flow test, settled once per process.
+/// The 1,000-grain bed of the report's flow test (settled, consolidated), made once per process.
 fn report_bed() -> Result<&'static Assembly, String> {
     static BED: OnceLock<Result<Assembly, String>> = OnceLock::new();
-    BED.get_or_init(|| UniaxialFlowTest::report(1000).settled_bed().map_err(text))
+    BED.get_or_init(|| UniaxialFlowTest::report(1000).bed().map_err(text))
         .as_ref()
         .map_err(Clone::clone)
 }
@@ -32,16 +33,11 @@ fn small_bed() -> Result<&'static Assembly, String> {
         .map_err(Clone::clone)
 }
 
-fn positions_radii(a: &Assembly) -> (Vec<[f64; 2]>, Vec<f64>) {
-    let g = a.grains();
-    ((0..g.len()).map(|k| g.position(k)).collect(), (0..g.len()).map(|k| g.radius(k)).collect())
-}
-
 /// The cell of a drained-top/bottom flow test on `bed`: top at `dp`, bottom at 0, sealed sides.
 fn drained_cell(bed: &Assembly, dp: f64) -> Result<PoreFluid, Error> {
-    let (x, r) = positions_radii(bed);
+    let (x, r) = (bed.grains().positions(), bed.grains().radii());
     let fluid = FluidProperties::new(1e-3, 1e7)?;
-    let network = PoreNetwork::new(&x, &r, fluid, DomainMerging::DEFAULT)?;
+    let network = PoreNetwork::new(x, r, fluid, DomainMerging::DEFAULT)?;
     let boundary = [
         FluidBoundary::Sealed,
         FluidBoundary::Sealed,
@@ -130,14 +126,15 @@ pub(crate) fn uniaxial_transient_flow(mode: Mode) -> Result<Outcome, String> {
         0.02,
     )
     .with_detail(format!(
-        "1,000 grains, r ∈ [1, 5/3] cm, W = 0.7 m, settled under gravity (seed 2009); {} domains \
+        "1,000 grains, r ∈ [1, 5/3] cm, W = 0.7 m, settled under gravity (seed 2009) and \
+         consolidated isotropically to 0.1 MPa between frictionless walls; {} domains \
          ({} triangles merged), {} throats; drained boundaries one grain diameter inside the bed; \
          H = {:.3} m from the steady profile. Per τ: {}. k = {:.3e} m² (Eq 25; report 0.289e-6), \
          T_c fitted {:.3e} s vs {:.3e} s predicted from the storage, c_v = {:.3e} 1/Pa (Eq 26), \
          c_v·K_f = {:.3} vs network porosity {:.3}. The same method on a homogeneous pack \
          (grain-dem/uniaxial-flow-lattice) is within 0.014 at every τ (but Q_D^in at τ = 0.000242, \
          front inside the first pore layer: 0.11), so these errors are the \
-         settled pack's heterogeneity: its looser top layers while the front is near the top \
+         random pack's heterogeneity: its top layers while the front is near the top \
          (τ ≤ 0.0275), the layer-to-layer permeability variation later (steady-state layer \
          error {:.3}; other seeds in docs/grain-dem-fluids.md). Backward Euler, {} steps, volume balance {:.1e}.",
         r.domains,
@@ -282,7 +279,7 @@ pub(crate) fn permeability_vs_grain_size(_: Mode) -> Result<Outcome, String> {
     let test = UniaxialFlowTest::report(1000);
     let coarse = test.run_on(bed).map_err(text)?;
     let scale = 0.1;
-    let (x, r) = positions_radii(bed);
+    let (x, r) = (bed.grains().positions(), bed.grains().radii());
     let xs: Vec<[f64; 2]> = x.iter().map(|p| [p[0] * scale, p[1] * scale]).collect();
     let rs: Vec<f64> = r.iter().map(|r| r * scale).collect();
     let grains = Grains::new(bed.grains().density(), &xs, &rs).map_err(text)?;
@@ -314,7 +311,7 @@ pub(crate) fn permeability_vs_grain_size(_: Mode) -> Result<Outcome, String> {
         1.0,
     )
     .with_detail(format!(
-        "The settled 1,000-grain bed at r_min = 1 cm and the same packing scaled by 1/10 (r_min = \
+        "The 1,000-grain bed (settled, consolidated to 0.1 MPa) at r_min = 1 cm and the same packing scaled by 1/10 (r_min = \
          1 mm; the report's Table 1 gives k = 0.289e-6 and 0.289e-8 m², the same digits, i.e. a \
          similar packing). k = {:.4e} and {:.4e} m² (Eq 25): ratio {ratio:.4} (error {:.1e}, \
          tolerance 3 %). c_v·K_f (Eq 26 with the fitted T_c) = {:.4} and {:.4} against the \
@@ -376,7 +373,7 @@ pub(crate) fn fluid_stability(_: Mode) -> Result<Outcome, String> {
         Err(Error::Instability { step, .. }) => format!("stopped at step {step}"),
         Err(e) => e.to_string(),
     };
-    let (x, r) = positions_radii(bed);
+    let (x, r) = (bed.grains().positions(), bed.grains().radii());
     let throats = cell.network().throats();
     let mean_c: f64 = throats
         .iter()
@@ -447,7 +444,7 @@ pub(crate) fn fluid_mass_balance(_: Mode) -> Result<Outcome, String> {
     for side in Side::ALL {
         cell.set_boundary(side, FluidBoundary::Sealed).map_err(text)?;
     }
-    let (x, r) = positions_radii(bed);
+    let (x, r) = (bed.grains().positions(), bed.grains().radii());
     let centre = x.iter().fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]]);
     let centre = [centre[0] / x.len() as f64, centre[1] / x.len() as f64];
     let mut rise = 0.0_f64;
@@ -457,7 +454,7 @@ pub(crate) fn fluid_mass_balance(_: Mode) -> Result<Outcome, String> {
             .iter()
             .map(|p| [centre[0] + s * (p[0] - centre[0]), centre[1] + s * (p[1] - centre[1])])
             .collect();
-        let dv = cell.move_grains(&moved, &r).map_err(text)?;
+        let dv = cell.move_grains(&moved, r).map_err(text)?;
         let b = cell.step_explicit(dt, StepCheck::Enforced, Some(&dv)).map_err(text)?;
         worst[2] = worst[2].max(rel(&b));
         rise = cell.pressures().iter().sum::<f64>() / cell.pressures().len() as f64;
@@ -471,4 +468,100 @@ pub(crate) fn fluid_mass_balance(_: Mode) -> Result<Outcome, String> {
              pressure rise {:.3e} Pa. Tolerance 1e-12: round-off of sums over ~10³ domains.",
             worst[0], worst[1], worst[2], rise
         )))
+}
+
+/// V3: the undrained uniaxial compaction of a cemented and an unconsolidated sample; b fitted
+/// so that σ − b p recovers the dry curve (Eq 27), against b = 1 − K/K_s,2D.
+pub(crate) fn biot_undrained_compaction(mode: Mode) -> Result<Outcome, String> {
+    let grains = if mode == Mode::Full { 1000 } else { 300 };
+    let start = Instant::now();
+    let mut worst: f64 = 0.0;
+    let mut lines = Vec::new();
+    let mut series = Vec::new();
+    for (name, bond) in [("cemented", 1e6), ("unconsolidated", 1e2)] {
+        let test = UndrainedCompactionTest::report(grains, bond);
+        let t0 = Instant::now();
+        let sample = test.consolidated_sample().map_err(text)?;
+        let consolidate = t0.elapsed().as_secs_f64();
+        let r = test.run_on(&sample).map_err(text)?;
+        let b_ok = r.fitted_biot > 0.0 && r.fitted_biot <= 1.0;
+        worst = worst.max(if b_ok { r.recovery_error } else { f64::INFINITY });
+        let last = r.saturated[r.saturated.len() - 1];
+        let dry_last = r.dry[r.dry.len() - 1];
+        lines.push(format!(
+            "{name} (σ̄_c = τ̄_c = {bond:e} Pa): b fitted {:.4}, closed form 1 − K/K_s,2D = {:.4} \
+             (K = {:.3e} Pa from the dry curve, K_s,2D = 1.5 K_s = {:.2e} Pa; difference {:.4}); \
+             dry curve recovered within {:.4} of the dry stress rise; at ε = {:.4}: σ_dry = {:.1} \
+             kPa, σ_total = {:.1} kPa, p = {:.1} kPa; fluid volume imbalance {:.1e} m³; \
+             consolidation {consolidate:.1} s, both compactions {:.1} s",
+            r.fitted_biot,
+            r.closed_form_biot,
+            r.drained_bulk_modulus,
+            1.5 * test.solid_bulk_modulus,
+            (r.fitted_biot - r.closed_form_biot).abs(),
+            r.recovery_error,
+            last.strain,
+            dry_last.vertical_stress / 1e3,
+            last.total_vertical_stress / 1e3,
+            last.pressure / 1e3,
+            r.fluid_imbalance,
+            t0.elapsed().as_secs_f64() - consolidate,
+        ));
+        let pct = |e: f64| 100.0 * e;
+        series.push(Series::new(
+            format!("{name}: dry σ_v"),
+            r.dry.iter().map(|p| [pct(p.strain), p.vertical_stress / 1e3]).collect(),
+        ));
+        series.push(Series::new(
+            format!("{name}: undrained total σ_v"),
+            r.saturated.iter().map(|p| [pct(p.strain), p.total_vertical_stress / 1e3]).collect(),
+        ));
+        series.push(Series::new(
+            format!("{name}: σ_v − b p"),
+            r.saturated
+                .iter()
+                .map(|p| {
+                    [pct(p.strain), (p.total_vertical_stress - r.fitted_biot * p.pressure) / 1e3]
+                })
+                .collect(),
+        ));
+        if bond > 1e3 {
+            // Rigid grains: Eq 10 off, the closed form is b = 1.
+            let rigid = UndrainedCompactionTest { solid_bulk_modulus: f64::INFINITY, ..test };
+            let r = rigid.run_on(&sample).map_err(text)?;
+            worst = worst.max(r.recovery_error);
+            lines.push(format!(
+                "the cemented sample with rigid grains (K_s = ∞): b fitted {:.4} (closed form 1), \
+                 recovered within {:.4}",
+                r.fitted_biot, r.recovery_error
+            ));
+        }
+    }
+    let outcome = Outcome::new(
+        "largest |σ − b p − σ_dry| / dry stress rise over both samples (b fitted, in (0, 1]) [-]",
+        0.0,
+        worst,
+        worst,
+        0.05,
+    )
+    .with_detail(format!(
+        "{grains} grains, r ∈ [1, 5/3] cm, k_n = 1e7 N/m, k_n/k_s = 2.5, μ̄ = 0.5 (walls \
+         frictionless), K_f = 1e7 Pa, K_s = 1e7 Pa (not given in the report; Eq 10), settled, \
+         consolidated isotropically to 0.1 MPa (drained), bonded, sealed, compacted uniaxially to \
+         ε = 0.5 % at 2 cm/s; the dry test from the same sample. {}. Eq 10 is a sphere's law: a \
+         disk's area changes by −2p/(3K_s), so the 2D closed form uses K_s,2D = 3K_s/2. \
+         Tolerance 0.05 (SPEC V3: dry curve recovered within 5 %). {:.1} s in all.",
+        lines.join("; "),
+        start.elapsed().as_secs_f64()
+    ))
+    .with_chart(Chart {
+        id: "biot".into(),
+        title: "Undrained and dry compaction; σ − b p recovers the dry curve (report Fig 80)"
+            .into(),
+        x_label: "vertical strain ε [%]".into(),
+        y_label: "vertical stress [kPa]".into(),
+        kind: ChartKind::Lines,
+        series,
+    });
+    Ok(outcome)
 }

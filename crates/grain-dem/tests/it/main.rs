@@ -4,5 +4,7 @@
 mod bad_input;
 mod bonds_and_conservation;
 mod checkpoint_and_output;
+mod external_forces;
+mod fluid_coupling;
 mod fluid_flow;
 mod stability;
