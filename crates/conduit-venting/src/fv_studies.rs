@@ -6,6 +6,7 @@ use crate::{
     Transport,
 };
 use seep_core::consolidation_pressure;
+use seep_core::verification::loglog_slope;
 use std::time::Instant;
 
 /// Dimensionless start time of the diffusion study: the run starts from Eq 22 at τ₀ (the
@@ -27,15 +28,11 @@ pub struct StudyPoint {
     pub seconds: f64,
 }
 
-/// The least-squares order −d ln(error)/d ln(x) over the points `(x, error)`.
+/// The least-squares order d ln(error)/d ln(x) over the points `(x, error)`, x a cell size or
+/// time step (NaN with fewer than two positive points).
 pub fn observed_order(points: &[(f64, f64)]) -> f64 {
-    let logs: Vec<(f64, f64)> = points.iter().map(|&(x, e)| (x.ln(), e.ln())).collect();
-    let n = logs.len() as f64;
-    let mx = logs.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = logs.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxx: f64 = logs.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    let sxy: f64 = logs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    sxy / sxx
+    let points: Vec<[f64; 2]> = points.iter().map(|&(x, e)| [x, e]).collect();
+    loglog_slope(&points).unwrap_or(f64::NAN)
 }
 
 fn diffusion_problem(cells: usize) -> Result<(Transport, Vec<f64>), Error> {

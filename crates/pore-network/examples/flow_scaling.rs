@@ -9,7 +9,7 @@
 //! `valgrind --tool=callgrind`.
 
 use pore_network::{Injection, SquareLattice, single_phase_flow};
-use seep_core::verification::median_seconds;
+use seep_core::verification::{loglog_slope, median_seconds};
 use std::process::ExitCode;
 
 fn run(args: &[String]) -> Result<String, String> {
@@ -35,14 +35,10 @@ fn run(args: &[String]) -> Result<String, String> {
             rate = single_phase_flow(&net, 1e-3, 1e5, 0.0).map(|f| f.flow_rate).unwrap_or(0.0);
         });
         out.push_str(&format!("{size},{},{rate:e},{:.3}\n", net.pore_count(), 1e3 * seconds));
-        points.push(((net.pore_count() as f64).ln(), seconds.ln()));
+        points.push([net.pore_count() as f64, seconds]);
     }
-    if points.len() >= 2 {
-        let k = points.len() as f64;
-        let (mx, my) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 / k, b + p.1 / k));
-        let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-        let sxx: f64 = points.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-        out.push_str(&format!("fitted exponent of time vs N: {:.3}\n", sxy / sxx));
+    if let Some(exponent) = loglog_slope(&points) {
+        out.push_str(&format!("fitted exponent of time vs N: {exponent:.3}\n"));
     }
     Ok(out)
 }
