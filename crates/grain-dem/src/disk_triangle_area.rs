@@ -33,7 +33,9 @@ fn centred_wedge_area(p: [f64; 2], q: [f64; 2], r: f64) -> f64 {
         let cross = s[0] * e[1] - s[1] * e[0];
         if m[0] * m[0] + m[1] * m[1] < r * r {
             area += 0.5 * cross;
-        } else {
+        } else if cross != 0.0 {
+            // (A piece along a ray from the centre, as the edges at a grain's own corner are,
+            // spans no angle: atan2(0, dot > 0) = 0.)
             let dot = s[0] * e[0] + s[1] * e[1];
             area += 0.5 * r * r * cross.atan2(dot);
         }

@@ -110,6 +110,10 @@ pub struct PoreNetwork {
     /// Positions of the walls whose fluid strips belong to the boundary domains, in
     /// [`Side::ALL`] order (None: no wall, no strip) [m].
     walls: [Option<f64>; 4],
+    /// Σ area of the triangles and Σ area of the grains inside them, from the last
+    /// measurement (the exterior fluid of a closed box is the rest) [m², m²].
+    #[serde(skip)]
+    covered: [f64; 2],
 }
 
 #[derive(Clone, Copy)]
@@ -139,19 +143,25 @@ fn find(parent: &mut [usize], mut k: usize) -> usize {
     k
 }
 
-/// Triangle area less the grains inside; the lens of two overlapping corner grains, counted by
-/// both, is given back (half of it lies on each side of their common edge).
-fn pore_area(tri: [usize; 3], positions: &[[f64; 2]], radii: &[f64]) -> f64 {
+/// A triangle's area and the area of its grains' disks inside it [m², m²].
+fn triangle_cover(tri: [usize; 3], positions: &[[f64; 2]], radii: &[f64]) -> [f64; 2] {
     let v = tri.map(|g| positions[g]);
     let area = triangle_area(v[0], v[1], v[2]).abs();
     let solid: f64 = tri.iter().map(|&g| disk_polygon_area(positions[g], radii[g], &v)).sum();
+    [area, solid]
+}
+
+/// Triangle area less the grains inside (`cover` from [`triangle_cover`]); the lens of two
+/// overlapping corner grains, counted by both, is given back (half of it lies on each side of
+/// their common edge).
+fn pore_area(tri: [usize; 3], positions: &[[f64; 2]], radii: &[f64], cover: [f64; 2]) -> f64 {
     let lenses: f64 = (0..3)
         .map(|k| {
             let (a, b) = (tri[k], tri[(k + 1) % 3]);
             0.5 * lens_area(radii[a], radii[b], distance(positions[a], positions[b]))
         })
         .sum();
-    area - solid + lenses
+    cover[0] - cover[1] + lenses
 }
 
 /// Area of the part of a disk of radius `r` beyond a line it overlaps by `u` (0 when apart)
@@ -361,15 +371,8 @@ impl PoreNetwork {
                 std::f64::consts::PI * r * r - beyond
             })
             .sum();
-        let mut triangles = 0.0;
-        for dom in &self.domains {
-            for &t in &dom.triangles {
-                let v = t.map(|g| positions[g]);
-                triangles += triangle_area(v[0], v[1], v[2]).abs();
-                grain_outside -=
-                    t.iter().map(|&g| disk_polygon_area(positions[g], radii[g], &v)).sum::<f64>();
-            }
-        }
+        let [triangles, grains_inside] = self.covered;
+        grain_outside -= grains_inside;
         Some((x1 - x0) * (y1 - y0) - triangles - grain_outside)
     }
 
@@ -451,8 +454,10 @@ impl PoreNetwork {
             })
             .collect();
         let (triangles, edges) = peel_open_hull(triangles, edges, positions, radii, &merging)?;
-        let tri_pore: Vec<f64> =
-            triangles.iter().map(|&t| pore_area(t, positions, radii)).collect();
+        let tri_pore: Vec<f64> = triangles
+            .iter()
+            .map(|&t| pore_area(t, positions, radii, triangle_cover(t, positions, radii)))
+            .collect();
         // Edges of each triangle, for the merging.
         let mut tri_edges = vec![Vec::with_capacity(3); triangles.len()];
         for (k, e) in edges.iter().enumerate() {
@@ -567,6 +572,7 @@ impl PoreNetwork {
             merging,
             merged_triangles: merged,
             walls: [None; 4],
+            covered: [0.0; 2],
         };
         network.measure_domains(positions, radii)?;
         for e in &edges {
@@ -600,13 +606,17 @@ impl PoreNetwork {
 
     /// Recomputes areas, volumes and centres of the domains for grains at `positions`.
     fn measure_domains(&mut self, positions: &[[f64; 2]], radii: &[f64]) -> Result<(), Error> {
+        let mut covered = [0.0; 2];
         for (d, dom) in self.domains.iter_mut().enumerate() {
             let (mut area, mut pore, mut cx, mut cy) = (0.0, 0.0, 0.0, 0.0);
             for &t in &dom.triangles {
                 let v = t.map(|g| positions[g]);
-                let a = triangle_area(v[0], v[1], v[2]).abs();
+                let cover = triangle_cover(t, positions, radii);
+                let a = cover[0];
+                covered[0] += a;
+                covered[1] += cover[1];
                 area += a;
-                pore += pore_area(t, positions, radii);
+                pore += pore_area(t, positions, radii, cover);
                 cx += a * (v[0][0] + v[1][0] + v[2][0]) / 3.0;
                 cy += a * (v[0][1] + v[1][1] + v[2][1]) / 3.0;
             }
@@ -624,6 +634,7 @@ impl PoreNetwork {
             grains.dedup();
             dom.grains = grains;
         }
+        self.covered = covered;
         Ok(())
     }
 

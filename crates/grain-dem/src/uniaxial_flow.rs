@@ -138,6 +138,12 @@ pub struct UniaxialFlowResult {
     pub flow_error: [f64; 2],
     /// Largest |layer-mean p_D − analytic| over the profiles [-].
     pub profile_error: f64,
+    /// Mean p_D − ξ of the steady state in the free layer (one mean grain diameter thick) next
+    /// to the top and to the bottom boundary. The pack's heterogeneity near a boundary offsets
+    /// its steady profile from the straight line by this much; early in the transient, where
+    /// Eq 22's slope at the boundary is 1/√(πτ), the same offset of the boundary appears in the
+    /// layer there as ≈ offset/√(πτ) (top, bottom) [-].
+    pub boundary_offsets: [f64; 2],
     /// Largest per-step |imbalance| / throughput of the fluid volume balance [-].
     pub mass_balance: f64,
     /// Wall time of settling (and consolidating) the bed [s].
@@ -151,7 +157,7 @@ pub struct UniaxialFlowResult {
 impl UniaxialFlowTest {
     /// The report's test: 1,000 grains, r_min = 1 cm, W = 0.7 m, water-like viscosity
     /// 1e-3 Pa·s, K_f = 1e7 Pa (the value of the report's undrained test, L340), Δp = 1 kPa,
-    /// backward Euler with 10 steps between records, drained boundaries one grain diameter
+    /// backward Euler with 100 steps between records, drained boundaries one grain diameter
     /// inside the bed, default domain merging.
     pub fn report(grains: usize) -> Self {
         UniaxialFlowTest {
@@ -161,7 +167,7 @@ impl UniaxialFlowTest {
             seed: 2009,
             fluid: FluidProperties { viscosity: 1e-3, bulk_modulus: 1e7 },
             pressure_step: 1e3,
-            stepping: FluidStepping::Implicit { steps_per_sample: 10 },
+            stepping: FluidStepping::Implicit { steps_per_sample: 100 },
             boundary_margin: 1.0,
             merging: DomainMerging::DEFAULT,
             confining_stress: 1e5,
@@ -326,6 +332,19 @@ impl UniaxialFlowTest {
                 "the steady profile gives a cell height {height:e} m"
             )));
         }
+        let boundary_offsets = {
+            let xi = |y: f64| (y - y_bottom) / height;
+            let pores: Vec<[f64; 3]> = (0..fluid.network().domains().len())
+                .filter(|&k| fluid.held_by(k).is_none())
+                .map(|k| {
+                    let y = fluid.network().domains()[k].centre[1];
+                    [xi(y), steady[k] / dp, xi(y)]
+                })
+                .collect();
+            let layers = layer_means(&pores, diameter / height);
+            let offset = |l: Option<&[f64; 3]>| l.map_or(f64::NAN, |l| l[1] - l[2]);
+            [offset(layers.last()), offset(layers.first())]
+        };
         let mut probe = fluid.clone();
         probe.set_pressures(&steady)?;
         let steady_flow = probe.inflow_rate(Side::Top);
@@ -441,6 +460,7 @@ impl UniaxialFlowTest {
             profiles,
             flow_error,
             profile_error,
+            boundary_offsets,
             mass_balance,
             settle_seconds: 0.0,
             flow_seconds: start.elapsed().as_secs_f64(),

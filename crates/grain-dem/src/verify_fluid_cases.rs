@@ -118,6 +118,8 @@ pub(crate) fn uniaxial_transient_flow(mode: Mode) -> Result<Outcome, String> {
     let bed = report_bed()?;
     let r = test.run_on(bed).map_err(text)?;
     let err = worst_error(&r);
+    let offset = r.boundary_offsets[0].abs().max(r.boundary_offsets[1].abs());
+    let early = |tau: f64| offset / (std::f64::consts::PI * tau).sqrt();
     let mut outcome = Outcome::new(
         "largest error over τ = 0.000242…1.404: layer-mean p_D, Q_D^out, Q_D^in (relative above 1) [-]",
         0.0,
@@ -132,11 +134,16 @@ pub(crate) fn uniaxial_transient_flow(mode: Mode) -> Result<Outcome, String> {
          H = {:.3} m from the steady profile. Per τ: {}. k = {:.3e} m² (Eq 25; report 0.289e-6), \
          T_c fitted {:.3e} s vs {:.3e} s predicted from the storage, c_v = {:.3e} 1/Pa (Eq 26), \
          c_v·K_f = {:.3} vs network porosity {:.3}. The same method on a homogeneous pack \
-         (grain-dem/uniaxial-flow-lattice) is within 0.014 at every τ (but Q_D^in at τ = 0.000242, \
-         front inside the first pore layer: 0.11), so these errors are the \
-         random pack's heterogeneity: its top layers while the front is near the top \
-         (τ ≤ 0.0275), the layer-to-layer permeability variation later (steady-state layer \
-         error {:.3}; other seeds in docs/grain-dem-fluids.md). Backward Euler, {} steps, volume balance {:.1e}.",
+         (grain-dem/uniaxial-flow-lattice) passes from τ = 0.00671 on (at τ = 0.000242 the front \
+         is inside the first pore layer), so these errors are the \
+         random pack's heterogeneity near the boundaries: the steady profile of the free layer \
+         below the top is offset from the straight line by e_s = {:+.4} (above the bottom {:+.4}), \
+         and an offset of the boundary shows early in the transient as ≈ e_s/√(πτ), the slope \
+         of Eq 22 there: {:.3} at τ = 0.000242 (an upper estimate while the front is inside \
+         the first layer), {:.3} at 0.00671, {:.3} at 0.0275. Within 0.02 \
+         at τ = 0.000242 needs |e_s| ≤ 5.5e-4 near both boundaries (steady-state layer error \
+         {:.3}; other seeds and sizes in docs/grain-dem-fluids.md). Backward Euler, {} steps, \
+         volume balance {:.1e}.",
         r.domains,
         r.merged_triangles,
         r.throats,
@@ -148,6 +155,11 @@ pub(crate) fn uniaxial_transient_flow(mode: Mode) -> Result<Outcome, String> {
         r.consolidation_coefficient,
         r.consolidation_coefficient * test.fluid.bulk_modulus,
         r.network_porosity,
+        r.boundary_offsets[0],
+        r.boundary_offsets[1],
+        early(0.000242),
+        early(0.00671),
+        early(0.0275),
         r.profiles.last().map_or(f64::NAN, |p| p.error),
         r.steps,
         r.mass_balance
@@ -222,7 +234,7 @@ fn speed_accuracy() -> Result<(Chart, String), String> {
     let bed = report_bed()?;
     let reference = {
         let mut t = UniaxialFlowTest::report(1000);
-        t.stepping = FluidStepping::Implicit { steps_per_sample: 200 };
+        t.stepping = FluidStepping::Implicit { steps_per_sample: 1000 };
         t.run_on(bed).map_err(text)?
     };
     let against_reference = |r: &UniaxialFlowResult| {
@@ -233,7 +245,7 @@ fn speed_accuracy() -> Result<(Chart, String), String> {
             .fold(0.0, f64::max)
     };
     let mut implicit = Vec::new();
-    for steps in [1, 3, 10, 30] {
+    for steps in [1, 3, 10, 30, 100] {
         let mut t = UniaxialFlowTest::report(1000);
         t.stepping = FluidStepping::Implicit { steps_per_sample: steps };
         let r = t.run_on(bed).map_err(text)?;
@@ -251,8 +263,8 @@ fn speed_accuracy() -> Result<(Chart, String), String> {
     };
     let summary = format!(
         " Speed–accuracy: vs Eq 22 at τ ≥ 0.0829 for 250/1,000/4,000 grains (settling included): \
-         {}; vs a converged run (200 backward-Euler steps per record), backward Euler with \
-         1/3/10/30 steps per record: {}; explicit at 0.9 and 0.45 δt_crit: {}.",
+         {}; vs a converged run (1,000 backward-Euler steps per record), backward Euler with \
+         1/3/10/30/100 steps per record: {}; explicit at 0.9 and 0.45 δt_crit: {}.",
         fmt(&by_size),
         fmt(&implicit),
         fmt(&explicit)
@@ -265,7 +277,10 @@ fn speed_accuracy() -> Result<(Chart, String), String> {
         kind: ChartKind::SpeedAccuracy,
         series: vec![
             Series::new("vs Eq 22 at τ ≥ 0.0829, 250/1,000/4,000 grains (incl. settling)", by_size),
-            Series::new("vs converged run, backward Euler 1/3/10/30 steps per record", implicit),
+            Series::new(
+                "vs converged run, backward Euler 1/3/10/30/100 steps per record",
+                implicit,
+            ),
             Series::new("vs converged run, explicit at 0.9 and 0.45 δt_crit", explicit),
         ],
     };

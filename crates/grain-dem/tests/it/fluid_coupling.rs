@@ -349,3 +349,46 @@ fn a_restarted_saturated_run_has_the_same_bits() -> Result<(), Error> {
     assert_eq!(s.coupling(), restarted.coupling());
     Ok(())
 }
+
+#[test]
+fn a_drained_bed_squeezed_from_the_side_rebuilds_its_network_and_keeps_its_balance()
+-> Result<(), Error> {
+    // A settled bed under gravity, drained at the top, squeezed by the right wall by 10 % of its
+    // width: the grains rearrange, triangles turn over and the coupled run rebuilds the network.
+    let mut a = UniaxialFlowTest::report(200).settled_bed()?;
+    let top = a.bed_height();
+    a.walls_mut().place(Side::Top, top + 1e-4)?;
+    let network = PoreNetwork::from_assembly(&a, water())?;
+    let mut boundary = [FluidBoundary::Sealed; 4];
+    boundary[Side::Top.index()] = FluidBoundary::Drained(0.0);
+    let fluid = PoreFluid::new(network, boundary, 0.0)?;
+    let coupling = Coupling {
+        fluid_step: CoupledFluidStep::Implicit { interval: 1 },
+        solid_bulk_modulus: f64::INFINITY,
+        radius_interval: 1,
+    };
+    let mut s = SaturatedAssembly::new(a, fluid, coupling)?;
+    let bound = s.assembly().stability_limit().bound;
+    s.assembly_mut().set_time_step(0.5 * bound)?;
+    let steps = 20_000;
+    let speed = 0.1 * s.assembly().walls().width() / (steps as f64 * s.assembly().controls().dt);
+    s.assembly_mut().walls_mut().set_motion(Side::Right, WallMotion::Velocity(-speed))?;
+    s.run(steps)?;
+    let l = s.fluid_ledger();
+    assert!(l.rebuilds >= 1, "{l:?}");
+    // The fluid balance closes over the run, rebuilds included (the remap keeps the content).
+    let scale = l.pore_volume_change.abs();
+    assert!(l.imbalance().abs() < 1e-12 * scale && l.worst_step < 1e-14 * scale, "{l:?}");
+    // The pore volume hardly depends on how the grains are triangulated: a rebuild at the
+    // present positions changes it only through the overlap lenses and the boundary triangles
+    // peeled at the open top (1e-7 of it here).
+    let x = s.assembly().grains().positions().to_vec();
+    let radii = s.assembly().grains().radii().to_vec();
+    let w = s.assembly().walls().walls();
+    let walls: [Option<f64>; 4] = std::array::from_fn(|k| w[k].active.then_some(w[k].position));
+    let (rebuilt, remap) = s.fluid().rebuilt(&x, &radii, walls)?;
+    let volume = s.fluid().network().pore_volume();
+    assert!(remap.volume_change.abs() < 1e-6 * volume, "{remap:?} of {volume}");
+    assert!(rebuilt.pressures().iter().all(|p| p.is_finite()));
+    Ok(())
+}
