@@ -94,13 +94,15 @@ fn run(args: &[String]) -> Result<String, String> {
         write_atomically(path, out.as_bytes()).map_err(|e| e.to_string())?;
     }
     Ok(format!(
-        "{} pores invaded, breakthrough {}, {} steps ({} linear solves, {} CG iterations) in \
+        "{} pores invaded, breakthrough {}, {} steps ({} linear solves, {} CG iterations, {} \
+         factorisations) in \
          {seconds:.2} s, t = {:e} s, p_g = {:e} Pa, mass imbalance {:.1e}, slivers {:.1e} of the gas",
         d.events.len(),
         d.breakthrough,
         d.steps,
         d.linear_solves,
         d.solver_iterations,
+        d.factorisations,
         d.time,
         d.gas_pressure,
         d.volumes.relative_imbalance(),

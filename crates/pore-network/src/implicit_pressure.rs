@@ -2,8 +2,15 @@
 //! pattern (diagonal + every throat) is fixed for a run, so the symbolic factorisation is
 //! computed once and only the numeric factorisation is redone each step. Gas and fixed-pressure
 //! pores are decoupled rows (identity, explicit zeros off the diagonal).
+//!
+//! A step's arrival search solves the same couplings with a changed diagonal (the storage
+//! c_t V/Δt for another Δt): [`ImplicitPressure::resolve`] then runs conjugate gradients
+//! preconditioned by the last factorisation, M = A₀ = A − diag(δd), instead of factorising A.
+//! M⁻¹A has its eigenvalues between the smallest and largest ratio of new to old diagonal, so a
+//! few iterations reach the tolerance when Δt changed little or storage is weak (low Ca).
 
 use crate::{Error, Network};
+use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{MatMut, Side};
@@ -19,9 +26,16 @@ pub(crate) struct ImplicitPressure {
     entry_throats: Vec<u32>,
     symbolic: SymbolicLlt<usize>,
     values: Vec<f64>,
+    /// The last numeric factorisation and the diagonal it was made with.
+    factor: Option<(Llt<usize, f64>, Vec<f64>)>,
     /// How many numeric factorisations reused the symbolic one.
     pub(crate) factorisations: usize,
+    /// Iterations of the solves [`ImplicitPressure::resolve`] did without a factorisation.
+    pub(crate) reuse_iterations: usize,
 }
+
+/// [`ImplicitPressure::resolve`] gives up (the caller factorises) after this many iterations.
+const MAX_REUSE_ITERATIONS: usize = 12;
 
 impl ImplicitPressure {
     /// The pattern of `network` and its symbolic factorisation.
@@ -62,7 +76,9 @@ impl ImplicitPressure {
             entry_throats,
             symbolic,
             values,
+            factor: None,
             factorisations: 0,
+            reuse_iterations: 0,
         })
     }
 
@@ -93,8 +109,133 @@ impl ImplicitPressure {
         let llt = Llt::try_new_with_symbolic(self.symbolic.clone(), matrix, Side::Lower)
             .map_err(|e| Error::LinearSolve { step, reason: format!("{e:?}") })?;
         self.factorisations += 1;
-        use faer::linalg::solvers::Solve;
         llt.solve_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1));
+        self.factor = Some((llt, diagonal.to_vec()));
         Ok(())
+    }
+
+    /// y = A x for the couplings of the last factorisation and `diagonal`; returns x·y.
+    fn multiply(&self, diagonal: &[f64], x: &[f64], y: &mut [f64]) -> f64 {
+        for (j, yj) in y.iter_mut().enumerate() {
+            let mut v = diagonal[j] * x[j];
+            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let i = self.row_idx[k];
+                if i != j {
+                    v += self.values[k] * x[i];
+                }
+            }
+            *yj = v;
+        }
+        x.iter().zip(y.iter()).map(|(a, b)| a * b).sum()
+    }
+
+    /// Solves `diagonal[i] p_i − Σ_j coupling(t) p_j = rhs[i]` for the couplings of the last
+    /// [`ImplicitPressure::solve`] and a new `diagonal`, by conjugate gradients preconditioned
+    /// with the last factorisation, from the guess in `x`, until Σ|residual| ≤ `tolerance` and
+    /// |Σ residual| ≤ `sum_tolerance`. Ok(false), `x` unspecified, when there is no
+    /// factorisation or it did not converge within [`MAX_REUSE_ITERATIONS`]: factorise then.
+    pub(crate) fn resolve(
+        &mut self,
+        diagonal: &[f64],
+        rhs: &[f64],
+        x: &mut [f64],
+        tolerance: f64,
+        sum_tolerance: f64,
+    ) -> bool {
+        let Some((llt, _)) = &self.factor else { return false };
+        let n = diagonal.len();
+        let mut product = vec![0.0; n];
+        let _ = self.multiply(diagonal, x, &mut product);
+        let mut residual: Vec<f64> = rhs.iter().zip(&product).map(|(b, ax)| b - ax).collect();
+        let precondition = |r: &[f64], z: &mut Vec<f64>| {
+            z.copy_from_slice(r);
+            llt.solve_in_place(MatMut::from_column_major_slice_mut(z, n, 1));
+        };
+        let mut z = vec![0.0; n];
+        precondition(&residual, &mut z);
+        let mut direction = z.clone();
+        let mut rz: f64 = residual.iter().zip(&z).map(|(r, z)| r * z).sum();
+        for iteration in 0..=MAX_REUSE_ITERATIONS {
+            let norm: f64 = residual.iter().map(|r| r.abs()).sum();
+            let sum: f64 = residual.iter().sum();
+            if norm <= tolerance && sum.abs() <= sum_tolerance {
+                self.reuse_iterations += iteration;
+                return true;
+            }
+            if iteration == MAX_REUSE_ITERATIONS || !norm.is_finite() {
+                break;
+            }
+            let curvature = self.multiply(diagonal, &direction, &mut product);
+            let alpha = rz / curvature;
+            for i in 0..n {
+                x[i] += alpha * direction[i];
+                residual[i] -= alpha * product[i];
+            }
+            precondition(&residual, &mut z);
+            let rz_next: f64 = residual.iter().zip(&z).map(|(r, z)| r * z).sum();
+            let beta = rz_next / rz;
+            for (d, &zi) in direction.iter_mut().zip(&z) {
+                *d = zi + beta * *d;
+            }
+            rz = rz_next;
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A lattice system: inlet/outlet rows fixed, the rest storage `storage` + conductances.
+    fn system(net: &Network, storage: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = net.pore_count();
+        let (mut diagonal, mut rhs) = (vec![1.0; n], vec![2.0; n]);
+        for i in 0..n {
+            if !(net.is_outlet(i) || net.is_inlet(i)) {
+                diagonal[i] =
+                    storage + net.neighbours(i).map(|(t, _)| conductance(net, t)).sum::<f64>();
+                rhs[i] = (i % 5) as f64;
+            }
+        }
+        (diagonal, rhs)
+    }
+
+    fn conductance(net: &Network, t: usize) -> f64 {
+        net.aperture(t).powi(4) * 1e28
+    }
+
+    #[test]
+    fn a_changed_diagonal_is_solved_with_the_last_factorisation() {
+        let net = crate::SquareLattice::report(15, 0.5, crate::Injection::Centre).build(5).unwrap();
+        let fixed = |i: usize| net.is_outlet(i) || net.is_inlet(i);
+        let coupling = |t: usize| {
+            let (a, b) = net.throat_pores(t);
+            if fixed(a) || fixed(b) { 0.0 } else { conductance(&net, t) }
+        };
+        let mut solver = ImplicitPressure::new(&net).unwrap();
+        let (d0, b0) = system(&net, 0.2);
+        let mut x = b0.clone();
+        solver.solve(0, &d0, coupling, &mut x).unwrap();
+        // Half the time step: twice the storage.
+        let (d1, b1) = system(&net, 0.4);
+        let mut exact = b1.clone();
+        ImplicitPressure::new(&net).unwrap().solve(0, &d1, coupling, &mut exact).unwrap();
+        let scale: f64 = b1.iter().map(|b| b.abs()).sum();
+        assert!(solver.resolve(&d1, &b1, &mut x, 1e-13 * scale, 1e-14 * scale));
+        assert_eq!(solver.factorisations, 1);
+        assert!(solver.reuse_iterations > 0 && solver.reuse_iterations <= MAX_REUSE_ITERATIONS);
+        for (a, b) in x.iter().zip(&exact) {
+            assert!((a - b).abs() < 1e-11 * b.abs().max(1.0), "{a} vs {b}");
+        }
+        // A diagonal far from the factorised one does not converge in the allowed iterations:
+        // the caller is told to factorise.
+        let (d2, b2) = system(&net, 1e6);
+        let mut y = vec![0.0; x.len()];
+        let scale: f64 = b2.iter().map(|b| b.abs()).sum();
+        assert!(!solver.resolve(&d2, &b2, &mut y, 1e-15 * scale, 1e-16 * scale));
+        // Without a factorisation there is nothing to reuse.
+        let mut fresh = ImplicitPressure::new(&net).unwrap();
+        assert!(!fresh.resolve(&d1, &b1, &mut y, 1.0, 1.0));
     }
 }

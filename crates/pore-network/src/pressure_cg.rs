@@ -23,7 +23,9 @@ pub(crate) struct ConjugateGradient {
     entries: Vec<(u32, f64)>,
     /// Σ_{j>k} c_kj per row [rows' units].
     upper_sum: Vec<f64>,
-    pivot: Vec<f64>,
+    /// 1/d_i of the MIC(0) pivots (a multiplication in the sweeps instead of a division on
+    /// their dependency chain) [1/rows' units].
+    inverse_pivot: Vec<f64>,
     residual: Vec<f64>,
     preconditioned: Vec<f64>,
     direction: Vec<f64>,
@@ -48,7 +50,7 @@ impl ConjugateGradient {
             split: vec![0; n],
             entries: Vec::with_capacity(2 * network.throat_count()),
             upper_sum: vec![0.0; n],
-            pivot: vec![0.0; n],
+            inverse_pivot: vec![0.0; n],
             residual: vec![0.0; n],
             preconditioned: vec![0.0; n],
             direction: vec![0.0; n],
@@ -82,14 +84,18 @@ impl ConjugateGradient {
         self.start[n] = self.entries.len();
     }
 
-    fn multiply(&self, diagonal: &[f64], x: &[f64], y: &mut [f64]) {
+    /// y = A x; returns x·y.
+    fn multiply(&self, diagonal: &[f64], x: &[f64], y: &mut [f64]) -> f64 {
+        let mut dot = 0.0;
         for (i, yi) in y.iter_mut().enumerate() {
             let mut v = diagonal[i] * x[i];
             for &(j, c) in &self.entries[self.start[i]..self.start[i + 1]] {
                 v -= c * x[j as usize];
             }
             *yi = v;
+            dot += x[i] * v;
         }
+        dot
     }
 
     /// The MIC(0) pivots of the matrix with this diagonal.
@@ -98,29 +104,34 @@ impl ConjugateGradient {
             let mut d = a_ii;
             for &(k, c) in &self.entries[self.start[i]..self.split[i]] {
                 let k = k as usize;
-                d -= c / self.pivot[k] * ((1.0 - RELAXATION) * c + RELAXATION * self.upper_sum[k]);
+                d -= c
+                    * self.inverse_pivot[k]
+                    * ((1.0 - RELAXATION) * c + RELAXATION * self.upper_sum[k]);
             }
             // Safeguard: a pivot that is not clearly positive falls back to the diagonal.
-            self.pivot[i] = if d > 1e-3 * a_ii { d } else { a_ii };
+            self.inverse_pivot[i] = 1.0 / if d > 1e-3 * a_ii { d } else { a_ii };
         }
     }
 
-    /// z = M⁻¹ r: forward (D + L) w = r, then backward (D + Lᵀ) z = D w.
-    fn precondition(&self, r: &[f64], z: &mut [f64]) {
+    /// z = M⁻¹ r: forward (D + L) w = r, then backward (D + Lᵀ) z = D w; returns r·z.
+    fn precondition(&self, r: &[f64], z: &mut [f64]) -> f64 {
         for i in 0..r.len() {
             let mut v = r[i];
             for &(k, c) in &self.entries[self.start[i]..self.split[i]] {
                 v += c * z[k as usize];
             }
-            z[i] = v / self.pivot[i];
+            z[i] = v * self.inverse_pivot[i];
         }
+        let mut dot = 0.0;
         for i in (0..r.len()).rev() {
             let mut v = 0.0;
             for &(j, c) in &self.entries[self.split[i]..self.start[i + 1]] {
                 v += c * z[j as usize];
             }
-            z[i] += v / self.pivot[i];
+            z[i] += v * self.inverse_pivot[i];
+            dot += r[i] * z[i];
         }
+        dot
     }
 
     /// Solves the system with the couplings of the last [`Self::set_couplings`] from the initial
@@ -147,7 +158,7 @@ impl ConjugateGradient {
         }
         let mut product = std::mem::take(&mut self.product);
         let mut preconditioned = std::mem::take(&mut self.preconditioned);
-        self.multiply(diagonal, x, &mut product);
+        let _ = self.multiply(diagonal, x, &mut product);
         let (mut norm, mut sum) = (0.0, 0.0);
         for i in 0..n {
             let r = rhs[i] - product[i];
@@ -155,9 +166,8 @@ impl ConjugateGradient {
             norm += r.abs();
             sum += r;
         }
-        self.precondition(&self.residual, &mut preconditioned);
+        let mut rz = self.precondition(&self.residual, &mut preconditioned);
         self.direction.copy_from_slice(&preconditioned);
-        let mut rz: f64 = self.residual.iter().zip(&preconditioned).map(|(r, z)| r * z).sum();
         let mut iterations = 0;
         let limit = MAX_ITERATIONS_PER_PORE * n + 10;
         let outcome = loop {
@@ -173,8 +183,7 @@ impl ConjugateGradient {
                     ),
                 });
             }
-            self.multiply(diagonal, &self.direction, &mut product);
-            let curvature: f64 = self.direction.iter().zip(&product).map(|(d, q)| d * q).sum();
+            let curvature = self.multiply(diagonal, &self.direction, &mut product);
             let alpha = rz / curvature;
             (norm, sum) = (0.0, 0.0);
             for i in 0..n {
@@ -184,8 +193,7 @@ impl ConjugateGradient {
                 norm += r.abs();
                 sum += r;
             }
-            self.precondition(&self.residual, &mut preconditioned);
-            let rz_next: f64 = self.residual.iter().zip(&preconditioned).map(|(r, z)| r * z).sum();
+            let rz_next = self.precondition(&self.residual, &mut preconditioned);
             let beta = rz_next / rz;
             for (d, &z) in self.direction.iter_mut().zip(&preconditioned) {
                 *d = z + beta * *d;

@@ -239,7 +239,9 @@ pub struct Drainage {
     /// Linear solves done by the implicit scheme: one per step plus the extra ones that locate
     /// meniscus arrivals (`drain`).
     pub linear_solves: usize,
-    /// Conjugate-gradient iterations over the run ([`LinearSolver::ConjugateGradient`]).
+    /// Conjugate-gradient iterations over the run: [`LinearSolver::ConjugateGradient`]'s, or
+    /// [`LinearSolver::Cholesky`]'s in the arrival searches, preconditioned by the step's
+    /// factorisation (linear solves − factorisations of them).
     pub solver_iterations: usize,
 }
 
@@ -607,8 +609,20 @@ pub fn drain(
                     }
                     match solver {
                         ImplicitSolver::Direct(direct) => {
-                            solution.copy_from_slice(&rhs);
-                            direct.solve(steps, &diagonal, coupling, &mut solution)?;
+                            // Later solves of the search change only the diagonal: the last
+                            // factorisation preconditions them.
+                            let reused = searches > 0
+                                && direct.resolve(
+                                    &diagonal,
+                                    &rhs,
+                                    &mut solution,
+                                    CG_RELATIVE_TOLERANCE * scale,
+                                    CG_BALANCE_TOLERANCE * scale,
+                                );
+                            if !reused {
+                                solution.copy_from_slice(&rhs);
+                                direct.solve(steps, &diagonal, coupling, &mut solution)?;
+                            }
                         }
                         ImplicitSolver::Iterative(cg) => {
                             cg.solve(
@@ -817,7 +831,8 @@ pub fn drain(
         solver_iterations: cg_iterations
             + match &implicit {
                 Some(ImplicitSolver::Iterative(cg)) => cg.iterations,
-                _ => 0,
+                Some(ImplicitSolver::Direct(direct)) => direct.reuse_iterations,
+                None => 0,
             },
     })
 }
