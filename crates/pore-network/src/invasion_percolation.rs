@@ -3,17 +3,19 @@
 //!
 //! The front is a priority queue of throats keyed by entry pressure 2γ/r, ties broken by the
 //! lower throat index: throats are ranked once (a bucket pass on the entry pressures' bits,
-//! expected O(M)) into one record per rank, and the queue holds exactly the front throats' ranks
-//! in a 64-ary bit-set hierarchy (invading a pore queues its throats to water and unqueues its
-//! throats to gas). Trapping uses the fact that a trapped water cluster is enclosed by gas: the
-//! non-trapping sequence restricted to untrapped pores *is* the trapping sequence. So the
-//! non-trapping invasion runs first and a union-find pass run backwards from the final state
-//! marks the pores whose water cluster had lost the outlet when they were reached (O(N α(N)), no
-//! search per step); the same pass collects the trapped clusters.
+//! expected O(M), its two halves on two rayon tasks), each pore's throats are listed with their
+//! ranks, and the queue holds exactly the front throats' ranks in a 64-ary bit-set hierarchy
+//! (invading a pore queues its throats to water and unqueues its throats to gas). Trapping uses
+//! the fact that a trapped water cluster is enclosed by gas: the non-trapping sequence
+//! restricted to untrapped pores *is* the trapping sequence. So the non-trapping invasion runs
+//! first, logging each step's water neighbours, and a union-find pass run backwards over that
+//! log marks the pores whose water cluster had lost the outlet when they were reached
+//! (O(N α(N)), no search per step); the same pass collects the trapped clusters.
 
 use crate::rank_queue::RankQueue;
 use crate::union_find::UnionFind;
 use crate::{Error, Network};
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// When an invasion stops.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,26 +81,49 @@ impl Invasion {
     }
 }
 
-/// A throat in rank order: what the invasion needs when the front pops it, in one record.
+/// A throat being ranked: its key and index.
 #[derive(Debug, Clone, Copy, Default)]
 struct RankedThroat {
     /// The entry pressure's bit pattern (positive floats order as their bits).
     key: u64,
     /// The throat index.
     throat: u32,
-    /// Its two pores.
-    pores: [u32; 2],
 }
 
-impl RankedThroat {
-    /// The entry pressure 2γ/r [Pa].
-    fn entry_pressure(&self) -> f64 {
-        f64::from_bits(self.key)
+/// Per pore, its (throat rank, neighbouring pore) pairs in one compact CSR array, so that
+/// invading a pore reads one short run of memory instead of the throat adjacency and then the
+/// scattered ranks of its throats.
+struct RankedAdjacency {
+    /// Offsets into `entries`, one per pore plus one.
+    start: Vec<u32>,
+    /// (rank, neighbour) pairs grouped by pore, in the network's adjacency order.
+    entries: Vec<(u32, u32)>,
+}
+
+impl RankedAdjacency {
+    /// Built from the network's adjacency and each throat's rank (`rank` empty when the
+    /// network has no throats).
+    fn new(network: &Network, rank: &[u32]) -> Self {
+        let n = network.pore_count();
+        let mut start = Vec::with_capacity(n + 1);
+        let mut entries = Vec::with_capacity(2 * rank.len());
+        start.push(0);
+        for p in 0..n {
+            entries.extend(network.adjacency(p).iter().map(|&(t, q)| (rank[t as usize], q)));
+            start.push(entries.len() as u32);
+        }
+        RankedAdjacency { start, entries }
+    }
+
+    /// The (rank, neighbour) pairs of `pore`.
+    #[inline]
+    fn of(&self, pore: usize) -> &[(u32, u32)] {
+        &self.entries[self.start[pore] as usize..self.start[pore + 1] as usize]
     }
 }
 
-/// Throats sorted by (entry pressure, throat index), and each throat's rank in that order: the
-/// front queue holds ranks, and a popped rank finds its throat in `sorted`.
+/// The throat of each rank in the order (entry pressure, throat index), and each pore's
+/// (throat rank, neighbour) list: the front queue holds ranks.
 ///
 /// Positive floats order as their bits, so the keys are the entry pressures' bit patterns. One
 /// counting pass distributes the throats into about M/2 buckets by the leading bits of
@@ -107,11 +132,11 @@ impl RankedThroat {
 /// sort on the key (a comparison sort above 16). Expected O(M); a degenerate distribution (all
 /// keys in one bucket) falls back to O(M log M).
 #[inline(never)]
-fn ranks(network: &Network) -> (Vec<RankedThroat>, Vec<u32>) {
+fn ranks(network: &Network) -> (Vec<u32>, RankedAdjacency) {
     let d = network.data();
     let m = network.throat_count();
     if m == 0 {
-        return (Vec::new(), Vec::new());
+        return (Vec::new(), RankedAdjacency::new(network, &[]));
     }
     let two_gamma = 2.0 * d.surface_tension;
     // Eq 40, spelled as `Network::entry_pressure` so the bits agree.
@@ -138,34 +163,85 @@ fn ranks(network: &Network) -> (Vec<RankedThroat>, Vec<u32>) {
         start[b] += start[b - 1];
     }
     let mut sorted = vec![RankedThroat::default(); m];
-    let (pore1, pore2) = (&d.throat_pore1[..m], &d.throat_pore2[..m]);
-    for (t, ((&key, &a), &b)) in keys.iter().zip(pore1).zip(pore2).enumerate() {
-        let slot = &mut start[((key - lo) >> shift) as usize + 1];
-        sorted[*slot as usize] =
-            RankedThroat { key, throat: t as u32, pores: [a as u32, b as u32] };
-        *slot += 1;
-    }
-    if largest <= 16 {
-        // Every bucket is short and the buckets are in order: one insertion pass over the whole
-        // array moves each record at most within its bucket. Stable, so equal keys keep their
-        // throat order from the distribution pass.
-        insertion_sort_by_key(&mut sorted);
-    } else {
-        // start[b] is now the beginning of bucket b and start[b + 1] its end.
-        for b in 0..buckets {
-            let run = &mut sorted[start[b] as usize..start[b + 1] as usize];
-            if run.len() > 16 {
-                run.sort_unstable_by_key(|r| (r.key, r.throat));
-            } else {
-                insertion_sort_by_key(run);
+    let mut throat_of_rank = vec![0u32; m];
+    let rank: Vec<AtomicU32> = (0..m).map(|_| AtomicU32::new(0)).collect();
+    // Two halves of the bucket range, each distributed, sorted and inverted by its own task
+    // (rayon, so two threads when two are free): every record and rank lands at the same place
+    // on any thread count.
+    let middle = buckets / 2;
+    let begin_high = start[middle + 1] as usize;
+    let (low, high) = sorted.split_at_mut(begin_high);
+    let (low_throats, high_throats) = throat_of_rank.split_at_mut(begin_high);
+    let (low_slots, high_slots) = start[1..buckets + 1].split_at_mut(middle);
+    let run = Distribution { keys: &keys, lo, shift, largest, rank: &rank };
+    rayon::join(
+        || run.bucket_range(0, low_slots, low, low_throats, 0),
+        || run.bucket_range(middle, high_slots, high, high_throats, begin_high),
+    );
+    let rank: Vec<u32> = rank.into_iter().map(AtomicU32::into_inner).collect();
+    let adjacency = RankedAdjacency::new(network, &rank);
+    (throat_of_rank, adjacency)
+}
+
+/// The inputs of the distribution pass of [`ranks`], shared by its two tasks.
+struct Distribution<'a> {
+    /// Entry-pressure bits per throat.
+    keys: &'a [u64],
+    /// The smallest key.
+    lo: u64,
+    /// Bucket of a key: (key − lo) >> shift.
+    shift: u32,
+    /// The most throats in one bucket.
+    largest: u32,
+    /// Rank per throat, written by both tasks (disjoint throats).
+    rank: &'a [AtomicU32],
+}
+
+impl Distribution<'_> {
+    /// Distributes the throats of buckets `first .. first + slots.len()` into `out` (whose
+    /// first record has rank `begin`; `slots[i]` is the rank at which bucket `first + i`
+    /// begins, and becomes where it ends), sorts each bucket, and writes the ranks and the
+    /// throats in rank order into `throats`.
+    fn bucket_range(
+        &self,
+        first: usize,
+        slots: &mut [u32],
+        out: &mut [RankedThroat],
+        throats: &mut [u32],
+        begin: usize,
+    ) {
+        let last = first + slots.len();
+        for (t, &key) in self.keys.iter().enumerate() {
+            let bucket = ((key - self.lo) >> self.shift) as usize;
+            if bucket < first || bucket >= last {
+                continue;
+            }
+            let slot = &mut slots[bucket - first];
+            out[*slot as usize - begin] = RankedThroat { key, throat: t as u32 };
+            *slot += 1;
+        }
+        if self.largest <= 16 {
+            // Every bucket is short and the buckets are in order: one insertion pass over the
+            // whole range moves each record at most within its bucket. Stable, so equal keys
+            // keep their throat order from the distribution pass.
+            insertion_sort_by_key(out);
+        } else {
+            let mut from = 0;
+            for &end in slots.iter() {
+                let run = &mut out[from..end as usize - begin];
+                from = end as usize - begin;
+                if run.len() > 16 {
+                    run.sort_unstable_by_key(|r| (r.key, r.throat));
+                } else {
+                    insertion_sort_by_key(run);
+                }
             }
         }
+        for (k, (r, throat)) in out.iter().zip(throats.iter_mut()).enumerate() {
+            self.rank[r.throat as usize].store((begin + k) as u32, Ordering::Relaxed);
+            *throat = r.throat;
+        }
     }
-    let mut rank = vec![0u32; m];
-    for (k, r) in sorted.iter().enumerate() {
-        rank[r.throat as usize] = k as u32;
-    }
-    (sorted, rank)
 }
 
 /// Stable insertion sort of `run` by key (O(length + inversions)).
@@ -187,21 +263,47 @@ fn insertion_sort_by_key(run: &mut [RankedThroat]) {
 /// Pore state byte: the pore holds gas.
 const GAS: u8 = 1;
 
-/// The non-trapping invasion sequence until the stop rule holds or the front empties, and the
-/// final gas state (a byte per pore, [`GAS`] set for gas).
+/// For each step of a sequence, the pores that were still water when its pore was invaded
+/// (those invaded later or never): the reverse-time trapping pass joins exactly these, so it
+/// reads this log backwards instead of the scattered adjacency of each pore.
+#[derive(Default)]
+struct WaterNeighbours {
+    /// Per step, the end of its run in `pores`.
+    end: Vec<u32>,
+    /// The runs, step after step.
+    pores: Vec<u32>,
+}
+
+impl WaterNeighbours {
+    /// The run of step `k` (0-based).
+    fn of(&self, k: usize) -> &[u32] {
+        let start = if k == 0 { 0 } else { self.end[k - 1] as usize };
+        &self.pores[start..self.end[k] as usize]
+    }
+}
+
+/// The non-trapping invasion sequence until the stop rule holds or the front empties, the
+/// final gas state (a byte per pore, [`GAS`] set for gas) and, when `log`, each step's water
+/// neighbours. `throat_of_rank` maps a rank to its throat.
 ///
 /// The front queue holds exactly the throats with one gas and one water pore: invading a pore
-/// queues its throats to water and unqueues its throats to gas, so every pop invades.
+/// queues its throats to water and unqueues its throats to gas, so every pop invades. A throat
+/// is queued once, from its first gas pore, so the water pore it leads to is noted then, in a
+/// rank-indexed table of 4 bytes a throat: a pop reads that small table (cache-resident on
+/// mid-sized networks) and then the pore's run of `adjacency`, nothing else.
 #[inline(never)]
 fn sequence(
     network: &Network,
-    sorted: &[RankedThroat],
-    rank: &[u32],
+    throat_of_rank: &[u32],
+    adjacency: &RankedAdjacency,
     stop: StopAt,
-) -> (Vec<InvasionStep>, Vec<u8>) {
+    log: bool,
+) -> (Vec<InvasionStep>, Vec<u8>, WaterNeighbours) {
     let n = network.pore_count();
     let mut state = vec![0u8; n];
+    let mut water = WaterNeighbours::default();
     let mut queue = RankQueue::new(network.throat_count());
+    let mut leads_to = vec![0u32; network.throat_count()];
     let total: f64 = network.data().pore_volume.iter().sum();
     let mut volume = 0.0;
     for &p in &network.data().inlet {
@@ -210,24 +312,28 @@ fn sequence(
     }
     let breakthrough = stop == StopAt::Breakthrough;
     if breakthrough && network.data().inlet.iter().any(|&p| network.is_outlet(p)) {
-        return (Vec::new(), state);
+        return (Vec::new(), state, water);
     }
     let target = match stop {
         StopAt::Saturation(s) => Some(s),
         _ => None,
     };
     for &p in &network.data().inlet {
-        for &(t, q) in network.adjacency(p) {
+        for &(r, q) in adjacency.of(p) {
             if state[q as usize] == 0 {
-                queue.insert(rank[t as usize] as usize);
+                queue.insert(r as usize);
+                leads_to[r as usize] = q;
             }
         }
     }
-    let mut steps = Vec::with_capacity(if breakthrough { n / 4 } else { n });
+    let capacity = if breakthrough { n / 4 } else { n };
+    let mut steps = Vec::with_capacity(capacity);
+    if log {
+        water.end.reserve(capacity);
+        water.pores.reserve(2 * capacity);
+    }
     while let Some(k) = queue.pop_min() {
-        let ranked = &sorted[k];
-        let [a, b] = ranked.pores;
-        let pore = if state[a as usize] == GAS { b } else { a } as usize;
+        let pore = leads_to[k] as usize;
         if let Some(target) = target {
             if volume / total >= target {
                 break;
@@ -238,22 +344,39 @@ fn sequence(
         steps.push(InvasionStep {
             step: steps.len() + 1,
             pore,
-            throat: ranked.throat as usize,
-            entry_pressure: ranked.entry_pressure(),
+            // The rank for now; turned into the throat below, off the critical path.
+            throat: k,
+            // Written with the result (`invade`), for the steps that are kept.
+            entry_pressure: f64::NAN,
         });
         if breakthrough && network.is_outlet(pore) {
+            if log {
+                water.pores.extend(
+                    adjacency.of(pore).iter().map(|e| e.1).filter(|&q| state[q as usize] == 0),
+                );
+                water.end.push(water.pores.len() as u32);
+            }
             break;
         }
-        for &(t, q) in network.adjacency(pore) {
-            let r = rank[t as usize] as usize;
+        for &(r, q) in adjacency.of(pore) {
             if state[q as usize] == 0 {
-                queue.insert(r);
+                queue.insert(r as usize);
+                leads_to[r as usize] = q;
+                if log {
+                    water.pores.push(q);
+                }
             } else {
-                queue.remove(r);
+                queue.remove(r as usize);
             }
         }
+        if log {
+            water.end.push(water.pores.len() as u32);
+        }
     }
-    (steps, state)
+    for s in &mut steps {
+        s.throat = throat_of_rank[s.throat] as usize;
+    }
+    (steps, state, water)
 }
 
 /// Pore state bit: the pore is water in the trapping run's final state (set during
@@ -318,13 +441,15 @@ fn trapped_clusters(sets: &mut UnionFind, state: &[u8]) -> Vec<Vec<usize>> {
 
 /// Marks the steps whose pore was already cut off from the outlet when it was reached, by
 /// adding pores back to the water in reverse order of invasion (a reverse-time union-find,
-/// O(N α(N))). On return `state` is the trapping run's final state (gas = inlet and untrapped
-/// steps) and the second union-find holds its water clusters: the non-trapping run's final
-/// water joined with the trapped pores as they are found.
+/// O(N α(N))), each joined with its logged water neighbours. On return `state` is the trapping
+/// run's final state (gas = inlet and untrapped steps) and the second union-find holds its
+/// water clusters: the non-trapping run's final water joined with the trapped pores as they
+/// are found.
 #[inline(never)]
 fn trapped_steps(
     network: &Network,
     steps: &[InvasionStep],
+    water: &WaterNeighbours,
     state: &mut [u8],
 ) -> (Vec<bool>, UnionFind) {
     let mut sets = water_sets(network, state);
@@ -337,18 +462,16 @@ fn trapped_steps(
     let mut trapped = vec![false; steps.len()];
     for (k, s) in steps.iter().enumerate().rev() {
         let pore = s.pore;
-        state[pore] = 0;
+        let neighbours = water.of(k);
         let mut root = pore;
-        for &(_, q) in network.adjacency(pore) {
-            if state[q as usize] & GAS == 0 {
-                root = sets.join(root, q as usize);
-            }
+        for &q in neighbours {
+            root = sets.join(root, q as usize);
         }
         if !sets.root_touches_outlet(root) {
             trapped[k] = true;
             state[pore] = FINAL_WATER;
             let mut root = pore;
-            for &(_, q) in network.adjacency(pore) {
+            for &q in neighbours {
                 if state[q as usize] == FINAL_WATER {
                     root = final_sets.join(root, q as usize);
                 }
@@ -382,12 +505,13 @@ pub fn invade(network: &Network, options: InvasionOptions) -> Result<Invasion, E
         (true, StopAt::Saturation(_)) => StopAt::All,
         (_, stop) => stop,
     };
-    let (sorted, rank) = ranks(network);
-    let (mut steps, mut state) = sequence(network, &sorted, &rank, first_stop);
-    drop((sorted, rank));
+    let (throat_of_rank, adjacency) = ranks(network);
+    let (mut steps, mut state, water) =
+        sequence(network, &throat_of_rank, &adjacency, first_stop, options.trapping);
+    drop((throat_of_rank, adjacency));
     let mut final_sets = None;
     if options.trapping {
-        let (trapped, sets) = trapped_steps(network, &steps, &mut state);
+        let (trapped, sets) = trapped_steps(network, &steps, &water, &mut state);
         final_sets = Some(sets);
         let mut kept = 0;
         for k in 0..steps.len() {
@@ -431,7 +555,8 @@ pub fn invade(network: &Network, options: InvasionOptions) -> Result<Invasion, E
     let mut volume = inlet_volume;
     curve.push((0.0, volume / total));
     let mut pc: f64 = 0.0;
-    for s in &steps {
+    for s in &mut steps {
+        s.entry_pressure = network.entry_pressure(s.throat);
         pore_step[s.pore] = s.step as u32;
         volume += network.volume(s.pore);
         pc = pc.max(s.entry_pressure);
@@ -518,18 +643,38 @@ mod tests {
                 .map(|&e| 1e-7 * 10f64.powf(decades * f64::from(e % levels) / f64::from(levels)))
                 .collect();
             let net = chain(&apertures);
-            let (sorted, rank) = ranks(&net);
+            let (sorted, adjacency) = ranks(&net);
             let mut expected: Vec<u32> = (0..apertures.len() as u32).collect();
             expected.sort_by_key(|&t| (net.entry_pressure(t as usize).to_bits(), t));
-            let order: Vec<u32> = sorted.iter().map(|r| r.throat).collect();
-            proptest::prop_assert_eq!(&order, &expected);
-            for (k, r) in sorted.iter().enumerate() {
-                let t = r.throat as usize;
-                proptest::prop_assert_eq!(rank[t] as usize, k);
-                proptest::prop_assert_eq!(r.entry_pressure().to_bits(), net.entry_pressure(t).to_bits());
-                proptest::prop_assert_eq!(r.pores, [t as u32, t as u32 + 1]);
+            proptest::prop_assert_eq!(&sorted, &expected);
+            for p in 0..net.pore_count() {
+                let ranked: Vec<(u32, u32)> =
+                    adjacency.of(p).iter().map(|&(k, q)| (sorted[k as usize], q)).collect();
+                proptest::prop_assert_eq!(&ranked[..], net.adjacency(p));
             }
         }
+    }
+
+    /// The two ranking tasks give the same records and ranks, so the same invasion, on one
+    /// and on two threads.
+    #[test]
+    fn same_invasion_on_one_and_two_threads() {
+        let net = crate::SquareLattice::report(60, 0.5, crate::Injection::Face).build(7).unwrap();
+        let options = InvasionOptions { trapping: true, stop: StopAt::All };
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let (order, adjacency) = ranks(&net);
+                (order, adjacency.entries, invade(&net, options).unwrap())
+            })
+        };
+        let (one, two) = (on(1), on(2));
+        assert!(one.0 == two.0 && one.1 == two.1);
+        assert_eq!(one.2, two.2);
+        assert!(one.0.windows(2).all(|w| {
+            let (a, b) = (net.entry_pressure(w[0] as usize), net.entry_pressure(w[1] as usize));
+            a < b || (a == b && w[0] < w[1])
+        }));
     }
 
     #[test]

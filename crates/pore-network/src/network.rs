@@ -99,8 +99,9 @@ impl Network {
         if n == 0 {
             return Err(Error::field("pores.x", "the network has no pores"));
         }
-        if n > u32::MAX as usize || data.throat_pore1.len() > u32::MAX as usize {
-            return Err(Error::field("pores.x", "more than 2³² pores or throats"));
+        // Pores and throats are u32 in the adjacency, and its 2M entries are u32-indexed.
+        if n > u32::MAX as usize || data.throat_pore1.len() > (u32::MAX / 2) as usize {
+            return Err(Error::field("pores.x", "more than 2³² pores or 2³¹ throats"));
         }
         check_len("pores.y", data.pore_y.len(), n, "pores.x")?;
         check_len("pores.volume", data.pore_volume.len(), n, "pores.x")?;

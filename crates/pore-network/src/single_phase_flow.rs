@@ -69,36 +69,41 @@ fn solve_unknowns(
         start.push(neighbours.len());
     }
     let order = nested_dissection(&Graph { x: &x, y: &y, start: &start, neighbours: &neighbours });
-    let mut inverse = vec![0usize; m];
-    for (k, &i) in order.iter().enumerate() {
-        inverse[i as usize] = k;
+    let mut position = vec![0u32; m];
+    for (k, &c) in order.iter().enumerate() {
+        position[c as usize] = k as u32;
     }
-    let forward: Vec<usize> = order.iter().map(|&i| i as usize).collect();
-    // The matrix in CSC (symmetric, both triangles; rows sorted, parallel throats merged) and
-    // the right-hand side.
+    // The matrix in the elimination order, upper triangle in CSC (rows sorted, parallel throats
+    // merged), so faer's symbolic step reads it as given (`SymmetricOrdering::Identity`: the
+    // upper triangle is its working form, no permuted copy), and the right-hand side in the
+    // same order.
     let mut col_ptr = Vec::with_capacity(m + 1);
-    let mut row_idx = Vec::with_capacity(m + neighbours.len());
-    let mut values = Vec::with_capacity(m + neighbours.len());
+    let mut row_idx = Vec::with_capacity(m + neighbours.len() / 2);
+    let mut values = Vec::with_capacity(m + neighbours.len() / 2);
     let mut b = vec![0.0; m];
     let mut column: Vec<(usize, f64)> = Vec::new();
     col_ptr.push(0);
-    for (c, &i) in pores.iter().enumerate() {
+    for (k, &c) in order.iter().enumerate() {
+        let i = pores[c as usize];
         column.clear();
         let mut diagonal = 0.0;
         for &(t, j) in network.adjacency(i) {
             let (gt, j) = (g[t as usize], j as usize);
             diagonal += gt;
             if index[j] != u32::MAX {
-                column.push((index[j] as usize, -gt));
+                let r = position[index[j] as usize] as usize;
+                if r < k {
+                    column.push((r, -gt));
+                }
             } else if let Some(p) = boundary(j) {
-                b[c] += gt * p;
+                b[k] += gt * p;
             }
         }
-        column.push((c, diagonal));
+        column.push((k, diagonal));
         column.sort_unstable_by_key(|e| e.0);
-        for (k, &(r, v)) in column.iter().enumerate() {
+        for (e, &(r, v)) in column.iter().enumerate() {
             match values.last_mut() {
-                Some(last) if k > 0 && column[k - 1].0 == r => *last += v,
+                Some(last) if e > 0 && column[e - 1].0 == r => *last += v,
                 _ => {
                     row_idx.push(r);
                     values.push(v);
@@ -108,16 +113,15 @@ fn solve_unknowns(
         col_ptr.push(row_idx.len());
     }
     let pattern = SymbolicSparseColMatRef::new_checked(m, m, &col_ptr, None, &row_idx);
-    let permutation = faer::perm::PermRef::new_checked(&forward, &inverse, m);
     let symbolic = factorize_symbolic_cholesky(
         pattern,
-        faer::Side::Lower,
-        SymmetricOrdering::Custom(permutation),
+        faer::Side::Upper,
+        SymmetricOrdering::Identity,
         Default::default(),
     )
     .map_err(|e| fail(format!("{e:?}")))?;
-    // Single-threaded: on the shared 2-core machine the rayon-parallel factorisation spent
-    // 0.5 G instructions waiting and ran 5–10 % slower (L = 400).
+    // Single-threaded: on the shared 2-core machine the rayon-parallel factorisation ran slower
+    // (L = 400), and `Par::rayon(0)` gives different bits on 1 and 2 threads.
     let par = faer::Par::Seq;
     let mut factor = vec![0.0; symbolic.len_val()];
     let mut work = MemBuffer::try_new(
@@ -130,7 +134,7 @@ fn solve_unknowns(
         .factorize_numeric_llt::<f64>(
             &mut factor,
             SparseColMatRef::new(pattern, &values),
-            faer::Side::Lower,
+            faer::Side::Upper,
             Default::default(),
             par,
             MemStack::new(&mut work),
@@ -143,7 +147,11 @@ fn solve_unknowns(
         par,
         MemStack::new(&mut work),
     );
-    Ok(b)
+    let mut x = vec![0.0; m];
+    for (&c, &v) in order.iter().zip(&b) {
+        x[c as usize] = v;
+    }
+    Ok(x)
 }
 
 /// Solves Σ_j g_ij (p_j − p_i) = 0 in every free pore, p = `inlet_pressure` on the inlet set
@@ -229,10 +237,19 @@ mod tests {
     use crate::NetworkData;
 
     /// The nested-dissection solve equals the minimum-degree-ordered Cholesky solve on the full
-    /// pattern (the drainage solver) to round-off, on a disordered lattice with parallel throats.
+    /// pattern (the drainage solver) to round-off, on disordered lattices with parallel throats:
+    /// L = 37, which faer factorises simplicially, and L = 200, which it factorises by
+    /// supernodes (the two paths read the assembled triangle differently).
     #[test]
     fn nested_dissection_solve_equals_the_minimum_degree_solve() {
-        let net = crate::SquareLattice::report(37, 0.6, crate::Injection::Face).build(3).unwrap();
+        for size in [37, 200] {
+            solves_equal_on_a_lattice(size);
+        }
+    }
+
+    /// One lattice size of the test above.
+    fn solves_equal_on_a_lattice(size: usize) {
+        let net = crate::SquareLattice::report(size, 0.6, crate::Injection::Face).build(3).unwrap();
         let mut d = net.data().clone();
         for t in [5, 400, 1300] {
             d.throat_pore1.push(d.throat_pore1[t]);
@@ -265,7 +282,7 @@ mod tests {
         let mut direct = crate::implicit_pressure::ImplicitPressure::new(&net).unwrap();
         direct.solve(0, &diagonal, coupling, &mut rhs).unwrap();
         let worst = flow.pressure.iter().zip(&rhs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        assert!(worst < 1e-12 * 2e5, "{worst}");
+        assert!(worst < 1e-12 * 2e5, "L = {size}: {worst}");
     }
 
     /// A lattice with equal apertures: pressure linear across it, Q = rows · g · Δp/(L − 1).
