@@ -12,20 +12,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = args.get(1).ok_or("usage: peer_settle init_N<N>.csv [dtfac] [steps]")?;
     let dtfac: f64 = args.get(2).map_or(Ok(0.15), |s| s.parse())?;
     let fixed_steps: Option<u64> = args.get(3).map(|s| s.parse()).transpose()?;
-    let text = std::fs::read_to_string(path)?;
-    let mut width = None;
-    let (mut pos, mut rad) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        if let Some(rest) = line.strip_prefix("# W=") {
-            width = Some(rest.split_whitespace().next().ok_or("no W")?.parse::<f64>()?);
-        } else if !line.starts_with('#') && !line.starts_with("id") && !line.is_empty() {
-            let f: Vec<f64> =
-                line.split(',').map(|s| s.trim().parse()).collect::<Result<_, _>>()?;
-            pos.push([f[1], f[2]]);
-            rad.push(f[3]);
-        }
-    }
-    let width = width.ok_or("no `# W=` header")?;
+    let packing = SettlingProblem::read_packing(&std::fs::read_to_string(path)?)?;
+    let (pos, rad, width) = (packing.positions, packing.radii, packing.width);
     let mut a = SettlingProblem::assembly_of(&pos, &rad, width, dtfac)?;
     let tau = SettlingProblem::tau();
     let limit = a.stability_limit();

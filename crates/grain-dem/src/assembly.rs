@@ -4,12 +4,12 @@
 use crate::contact_model::{ContactForce, Kinematics};
 use crate::neighbour_list::{NeighbourList, PairForce};
 use crate::network_limit::{WarmStart, estimate};
+use crate::parallel_pass::{run_chunks, with_workers_awake};
 use crate::stability::{CONTACT_CHANGE, RECOMPUTE_INTERVAL, stability_limit};
 use crate::{
     BondFailure, BoxWalls, ContactModel, ContactState, Controls, EnergyLedger, Error, Grains, Side,
     StabilityLimit, StepCheck, WallMotion,
 };
-use rayon::prelude::*;
 use seep_core::{Allowed, require};
 use serde::{Deserialize, Serialize};
 
@@ -909,8 +909,24 @@ impl Assembly {
     fn run_steps(
         &mut self,
         max_steps: u64,
+        between: Option<&mut Between<'_>>,
+        stop: impl FnMut(&Assembly) -> bool,
+    ) -> Result<StepReport, Error> {
+        if self.grains.len() >= PARALLEL_MIN_GRAINS {
+            with_workers_awake(|top_up| self.run_steps_with(max_steps, between, stop, top_up))
+        } else {
+            self.run_steps_with(max_steps, between, stop, &|| {})
+        }
+    }
+
+    /// [`Assembly::run_steps`] with `top_up` called at every step (it respawns the pollers of
+    /// [`with_workers_awake`] that have returned).
+    fn run_steps_with(
+        &mut self,
+        max_steps: u64,
         mut between: Option<&mut Between<'_>>,
         mut stop: impl FnMut(&Assembly) -> bool,
+        top_up: &dyn Fn(),
     ) -> Result<StepReport, Error> {
         let checked = self.controls.step_check == StepCheck::Enforced;
         // Below the arrangement-independent bound no contact network can make the step too
@@ -950,6 +966,7 @@ impl Assembly {
         let (mut open, mut drifted) = (None, None);
         let mut taken = 0;
         while taken < max_steps {
+            top_up();
             let check_now = (self.step + 1).is_multiple_of(self.controls.check_interval);
             let alone = between.is_some() || check_now || taken + 1 == max_steps;
             if deep {
@@ -1144,23 +1161,13 @@ impl Assembly {
             dissipative: &g.dissipative,
         };
         let work = |chunk: KinematicChunk<'_>| context.chunk::<CLOSE, OPEN, ENERGIES>(chunk);
-        let passes: Vec<GrainPass> = if parallel {
-            g.position
-                .par_chunks_mut(GRAIN_CHUNK)
-                .zip(g.velocity.par_chunks_mut(GRAIN_CHUNK))
-                .zip(g.angle.par_chunks_mut(GRAIN_CHUNK).zip(g.spin.par_chunks_mut(GRAIN_CHUNK)))
-                .enumerate()
-                .map(work)
-                .collect()
-        } else {
-            g.position
-                .chunks_mut(GRAIN_CHUNK)
-                .zip(g.velocity.chunks_mut(GRAIN_CHUNK))
-                .zip(g.angle.chunks_mut(GRAIN_CHUNK).zip(g.spin.chunks_mut(GRAIN_CHUNK)))
-                .enumerate()
-                .map(work)
-                .collect()
-        };
+        let items = g
+            .position
+            .chunks_mut(GRAIN_CHUNK)
+            .zip(g.velocity.chunks_mut(GRAIN_CHUNK))
+            .zip(g.angle.chunks_mut(GRAIN_CHUNK).zip(g.spin.chunks_mut(GRAIN_CHUNK)))
+            .enumerate();
+        let passes = run_chunks(items.collect(), parallel, work);
         let pass = passes.into_iter().fold(GrainPass::default(), GrainPass::add);
         GrainPass { energies: CLOSE && ENERGIES, ..pass }
     }
@@ -1210,21 +1217,8 @@ impl Assembly {
             }
             t
         };
-        let tallies: Vec<Tally> = if parallel {
-            nl.state
-                .par_chunks_mut(PAIR_CHUNK)
-                .zip(nl.out.par_chunks_mut(PAIR_CHUNK))
-                .enumerate()
-                .map(pair_work)
-                .collect()
-        } else {
-            nl.state
-                .chunks_mut(PAIR_CHUNK)
-                .zip(nl.out.chunks_mut(PAIR_CHUNK))
-                .enumerate()
-                .map(pair_work)
-                .collect()
-        };
+        let items = nl.state.chunks_mut(PAIR_CHUNK).zip(nl.out.chunks_mut(PAIR_CHUNK)).enumerate();
+        let tallies = run_chunks(items.collect(), parallel, pair_work);
         let pair_tally = tallies.into_iter().fold(Tally::default(), Tally::add);
         for &(p, mode) in &pair_tally.broke {
             let (a, b) = (nl.i[p] as usize, nl.j[p] as usize);
@@ -1396,43 +1390,19 @@ impl Assembly {
                 };
                 (t, kicked)
             };
-        let tallies: Vec<(Tally, GrainPass)> = if parallel {
-            g.force
-                .par_chunks_mut(GRAIN_CHUNK)
-                .zip(g.dissipative.par_chunks_mut(GRAIN_CHUNK))
-                .zip(
-                    wall_state
-                        .par_chunks_mut(GRAIN_CHUNK)
-                        .zip(wall_history.par_chunks_mut(GRAIN_CHUNK)),
-                )
-                .zip(
-                    g.position
-                        .par_chunks_mut(GRAIN_CHUNK)
-                        .zip(g.velocity.par_chunks_mut(GRAIN_CHUNK))
-                        .zip(
-                            g.angle
-                                .par_chunks_mut(GRAIN_CHUNK)
-                                .zip(g.spin.par_chunks_mut(GRAIN_CHUNK)),
-                        ),
-                )
-                .enumerate()
-                .map(grain_work)
-                .collect()
-        } else {
-            g.force
-                .chunks_mut(GRAIN_CHUNK)
-                .zip(g.dissipative.chunks_mut(GRAIN_CHUNK))
-                .zip(wall_state.chunks_mut(GRAIN_CHUNK).zip(wall_history.chunks_mut(GRAIN_CHUNK)))
-                .zip(
-                    g.position
-                        .chunks_mut(GRAIN_CHUNK)
-                        .zip(g.velocity.chunks_mut(GRAIN_CHUNK))
-                        .zip(g.angle.chunks_mut(GRAIN_CHUNK).zip(g.spin.chunks_mut(GRAIN_CHUNK))),
-                )
-                .enumerate()
-                .map(grain_work)
-                .collect()
-        };
+        let items = g
+            .force
+            .chunks_mut(GRAIN_CHUNK)
+            .zip(g.dissipative.chunks_mut(GRAIN_CHUNK))
+            .zip(wall_state.chunks_mut(GRAIN_CHUNK).zip(wall_history.chunks_mut(GRAIN_CHUNK)))
+            .zip(
+                g.position
+                    .chunks_mut(GRAIN_CHUNK)
+                    .zip(g.velocity.chunks_mut(GRAIN_CHUNK))
+                    .zip(g.angle.chunks_mut(GRAIN_CHUNK).zip(g.spin.chunks_mut(GRAIN_CHUNK))),
+            )
+            .enumerate();
+        let tallies = run_chunks(items.collect(), parallel, grain_work);
         let (mut grain_tally, mut kicked) = (Tally::default(), GrainPass::default());
         for (t, p) in tallies {
             grain_tally = grain_tally.add(t);

@@ -5,6 +5,10 @@
 
 /// Signed area of disk(0, r) ∩ triangle(0, p, q): positive when p → q turns anticlockwise.
 fn centred_wedge_area(p: [f64; 2], q: [f64; 2], r: f64) -> f64 {
+    if p == [0.0; 2] || q == [0.0; 2] {
+        // An edge from the centre (a grain's own corner): the wedge has no area.
+        return 0.0;
+    }
     let d = [q[0] - p[0], q[1] - p[1]];
     let a = d[0] * d[0] + d[1] * d[1];
     if a == 0.0 {
@@ -33,9 +37,7 @@ fn centred_wedge_area(p: [f64; 2], q: [f64; 2], r: f64) -> f64 {
         let cross = s[0] * e[1] - s[1] * e[0];
         if m[0] * m[0] + m[1] * m[1] < r * r {
             area += 0.5 * cross;
-        } else if cross != 0.0 {
-            // (A piece along a ray from the centre, as the edges at a grain's own corner are,
-            // spans no angle: atan2(0, dot > 0) = 0.)
+        } else {
             let dot = s[0] * e[0] + s[1] * e[1];
             area += 0.5 * r * r * cross.atan2(dot);
         }

@@ -22,6 +22,7 @@ mod fluid_stability;
 mod grains;
 mod neighbour_list;
 mod network_limit;
+mod parallel_pass;
 mod placement;
 mod pore_domains;
 mod pore_flow;
@@ -61,7 +62,7 @@ pub use procedures::{
 pub use saturated_assembly::{
     CoupledFluidStep, CoupledLimit, Coupling, FluidLedger, SaturatedAssembly,
 };
-pub use settling_problem::SettlingProblem;
+pub use settling_problem::{Packing, SettlingProblem};
 pub use stability::{CONTACT_CHANGE, RECOMPUTE_INTERVAL, SAFETY_FACTOR, StabilityLimit};
 pub use time_series::{RunMetadata, TIME_SERIES_COLUMNS, TimeSeries};
 pub use undrained_compaction::{

@@ -110,10 +110,6 @@ pub struct PoreNetwork {
     /// Positions of the walls whose fluid strips belong to the boundary domains, in
     /// [`Side::ALL`] order (None: no wall, no strip) [m].
     walls: [Option<f64>; 4],
-    /// Σ area of the triangles and Σ area of the grains inside them, from the last
-    /// measurement (the exterior fluid of a closed box is the rest) [m², m²].
-    #[serde(skip)]
-    covered: [f64; 2],
 }
 
 #[derive(Clone, Copy)]
@@ -318,7 +314,9 @@ impl PoreNetwork {
     }
 
     /// Adds the wall fluid of [`PoreNetwork::set_walls`] to the boundary domains' volumes.
-    fn add_wall_strips(&mut self, positions: &[[f64; 2]], radii: &[f64]) {
+    /// `covered`: Σ area of the network's triangles and Σ area of the grains inside them, from
+    /// [`PoreNetwork::measure_domains`] at these positions [m², m²].
+    fn add_wall_strips(&mut self, positions: &[[f64; 2]], radii: &[f64], covered: [f64; 2]) {
         let mut strips = Vec::new();
         for (k, t) in self.throats.iter().enumerate() {
             let ThroatEnd::Boundary(side) = t.other else { continue };
@@ -346,7 +344,7 @@ impl PoreNetwork {
             strips.push((k, (signed.abs() - solid).max(0.0)));
         }
         let total: f64 = strips.iter().map(|s| s.1).sum();
-        let scale = match self.exterior_area(positions, radii) {
+        let scale = match self.exterior_area(positions, radii, covered) {
             Some(exterior) if total > 0.0 => exterior.max(0.0) / total,
             _ => 1.0,
         };
@@ -357,8 +355,14 @@ impl PoreNetwork {
     }
 
     /// Fluid area between the network and a closed box: box − triangles − grain area outside
-    /// the triangles and inside the walls (None unless all four walls are set) [m²].
-    fn exterior_area(&self, positions: &[[f64; 2]], radii: &[f64]) -> Option<f64> {
+    /// the triangles and inside the walls, with `covered` as for
+    /// [`PoreNetwork::add_wall_strips`] (None unless all four walls are set) [m²].
+    fn exterior_area(
+        &self,
+        positions: &[[f64; 2]],
+        radii: &[f64],
+        covered: [f64; 2],
+    ) -> Option<f64> {
         let [Some(x0), Some(x1), Some(y0), Some(y1)] = self.walls else { return None };
         let mut grain_outside: f64 = positions
             .iter()
@@ -371,7 +375,7 @@ impl PoreNetwork {
                 std::f64::consts::PI * r * r - beyond
             })
             .sum();
-        let [triangles, grains_inside] = self.covered;
+        let [triangles, grains_inside] = covered;
         grain_outside -= grains_inside;
         Some((x1 - x0) * (y1 - y0) - triangles - grain_outside)
     }
@@ -572,8 +576,8 @@ impl PoreNetwork {
             merging,
             merged_triangles: merged,
             walls: [None; 4],
-            covered: [0.0; 2],
         };
+        // No walls yet: the exterior is shared only by `update_geometry` after `set_walls`.
         network.measure_domains(positions, radii)?;
         for e in &edges {
             let [a, b] = e.grains;
@@ -604,8 +608,13 @@ impl PoreNetwork {
         Ok(network)
     }
 
-    /// Recomputes areas, volumes and centres of the domains for grains at `positions`.
-    fn measure_domains(&mut self, positions: &[[f64; 2]], radii: &[f64]) -> Result<(), Error> {
+    /// Recomputes areas, volumes and centres of the domains for grains at `positions`; returns
+    /// Σ area of the triangles and Σ area of the grains inside them [m², m²].
+    fn measure_domains(
+        &mut self,
+        positions: &[[f64; 2]],
+        radii: &[f64],
+    ) -> Result<[f64; 2], Error> {
         let mut covered = [0.0; 2];
         for (d, dom) in self.domains.iter_mut().enumerate() {
             let (mut area, mut pore, mut cx, mut cy) = (0.0, 0.0, 0.0, 0.0);
@@ -634,8 +643,7 @@ impl PoreNetwork {
             grains.dedup();
             dom.grains = grains;
         }
-        self.covered = covered;
-        Ok(())
+        Ok(covered)
     }
 
     /// Recomputes gaps, lengths and conductances of the throats.
@@ -687,9 +695,9 @@ impl PoreNetwork {
             }
         }
         let before: Vec<f64> = self.domains.iter().map(|d| d.volume).collect();
-        self.measure_domains(positions, radii)?;
+        let covered = self.measure_domains(positions, radii)?;
         self.measure_throats(positions, radii)?;
-        self.add_wall_strips(positions, radii);
+        self.add_wall_strips(positions, radii, covered);
         Ok(self.domains.iter().zip(before).map(|(d, v)| d.volume - v).collect())
     }
 

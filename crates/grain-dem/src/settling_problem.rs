@@ -79,6 +79,31 @@ impl SettlingProblem {
         Assembly::new(grains, walls, Self::model()?, GRAVITY, controls)
     }
 
+    /// Reads a packing in the peer's `init_N*.csv` form: a `# W=<width>` header line, then
+    /// `id,x,y,r` rows (other `#` lines and an `id` header skipped).
+    pub fn read_packing(text: &str) -> Result<Packing, Error> {
+        let mut width = None;
+        let (mut positions, mut radii) = (Vec::new(), Vec::new());
+        for (k, line) in text.lines().enumerate() {
+            let bad = |what: &str| Error::InvalidInput(format!("packing line {}: {what}", k + 1));
+            if let Some(rest) = line.strip_prefix("# W=") {
+                let w = rest.split_whitespace().next().ok_or_else(|| bad("no width after W="))?;
+                width = Some(w.parse::<f64>().map_err(|e| bad(&format!("width {w:?}: {e}")))?);
+            } else if !line.starts_with('#') && !line.starts_with("id") && !line.trim().is_empty() {
+                let f = line
+                    .split(',')
+                    .map(|s| s.trim().parse::<f64>())
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|e| bad(&format!("{e}")))?;
+                let [_, x, y, r] = f[..] else { return Err(bad("expected id,x,y,r")) };
+                positions.push([x, y]);
+                radii.push(r);
+            }
+        }
+        let width = width.ok_or_else(|| Error::InvalidInput("packing: no `# W=` line".into()))?;
+        Ok(Packing { positions, radii, width })
+    }
+
     /// A dense bed made of `copies` side-by-side copies of a settled bed of `width` (as the
     /// peer's `tile.py`): positions, radii and the new width [m].
     pub fn tiled(
@@ -110,9 +135,38 @@ impl SettlingProblem {
     }
 }
 
+/// Grains read by [`SettlingProblem::read_packing`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Packing {
+    /// Grain centres [m].
+    pub positions: Vec<[f64; 2]>,
+    /// Grain radii [m].
+    pub radii: Vec<f64>,
+    /// Width of the box [m].
+    pub width: f64,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_peer_packing_is_read_and_bad_lines_are_errors() {
+        let Packing { positions: x, radii: r, width: w } = SettlingProblem::read_packing(
+            "# W=0.5 m\nid,x,y,r\n1,0.1,0.2,0.01\n2, 0.3 ,0.2,0.012\n",
+        )
+        .unwrap();
+        assert_eq!((x.len(), r.len()), (2, 2));
+        assert!(w == 0.5 && x[1] == [0.3, 0.2] && r[1] == 0.012);
+        for bad in
+            ["1,0.1,0.2,0.01\n", "# W=0.5\n1,0.1,0.2\n", "# W=x\n", "# W=0.5\n1,a,0.2,0.01\n"]
+        {
+            assert!(
+                matches!(SettlingProblem::read_packing(bad), Err(Error::InvalidInput(_))),
+                "{bad}"
+            );
+        }
+    }
 
     #[test]
     fn box_is_sized_for_the_expected_solid_area() {

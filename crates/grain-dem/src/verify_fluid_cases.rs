@@ -157,9 +157,9 @@ pub(crate) fn uniaxial_transient_flow(mode: Mode) -> Result<Outcome, String> {
         r.network_porosity,
         r.boundary_offsets[0],
         r.boundary_offsets[1],
-        early(0.000242),
-        early(0.00671),
-        early(0.0275),
+        early(PROFILE_TIMES[0]),
+        early(PROFILE_TIMES[1]),
+        early(PROFILE_TIMES[2]),
         r.profiles.last().map_or(f64::NAN, |p| p.error),
         r.steps,
         r.mass_balance

@@ -1,19 +1,23 @@
 //! Backward-Euler water-pressure solve on the full pore graph with faer's sparse Cholesky: the
 //! pattern (diagonal + every throat) is fixed for a run, so the symbolic factorisation is
 //! computed once and only the numeric factorisation is redone each step. Gas and fixed-pressure
-//! pores are decoupled rows (identity, explicit zeros off the diagonal).
+//! pores are decoupled rows (identity, explicit zeros off the diagonal). Everything runs on one
+//! thread (`Par::Seq`): faer's parallel factorisation gives different bits on 1 and 2 threads.
 //!
 //! A step's arrival search solves the same couplings with a changed diagonal (the storage
 //! c_t V/Δt for another Δt): [`ImplicitPressure::resolve`] then runs conjugate gradients
-//! preconditioned by the last factorisation, M = A₀ = A − diag(δd), instead of factorising A.
-//! M⁻¹A has its eigenvalues between the smallest and largest ratio of new to old diagonal, so a
-//! few iterations reach the tolerance when Δt changed little or storage is weak (low Ca).
+//! preconditioned by the step's factorisation A₀ instead of factorising A = A₀ + diag(δd). With
+//! δd = c_t V (1/Δt − 1/Δt₀) and A₀ ≥ its own storage part, the eigenvalues of A₀⁻¹A lie
+//! between 1 and Δt₀/Δt, so a few iterations reach the tolerance when Δt changed little or the
+//! storage is weak against the conductances (low Ca).
 
 use crate::{Error, Network};
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{MatMut, Side};
+use faer::{Conj, MatMut, Par, Side};
 
 /// The fixed CSC pattern and its symbolic Cholesky factorisation.
 pub(crate) struct ImplicitPressure {
@@ -24,10 +28,14 @@ pub(crate) struct ImplicitPressure {
     /// parallel between the same two pores); the diagonal holds the single marker `u32::MAX`.
     entry_start: Vec<usize>,
     entry_throats: Vec<u32>,
-    symbolic: SymbolicLlt<usize>,
+    symbolic: SymbolicCholesky<usize>,
     values: Vec<f64>,
-    /// The last numeric factorisation and the diagonal it was made with.
-    factor: Option<(Llt<usize, f64>, Vec<f64>)>,
+    /// The numeric factor of the last [`ImplicitPressure::solve`].
+    factor: Vec<f64>,
+    /// Whether `factor` holds the couplings of the current step ([`ImplicitPressure::forget`]
+    /// clears it when they change).
+    factored: bool,
+    work: MemBuffer,
     /// How many numeric factorisations reused the symbolic one.
     pub(crate) factorisations: usize,
     /// Iterations of the solves [`ImplicitPressure::resolve`] did without a factorisation.
@@ -63,12 +71,23 @@ impl ImplicitPressure {
             entry_start.push(entry_throats.len());
             col_ptr.push(row_idx.len());
         }
-        let symbolic = SymbolicLlt::try_new(
+        let fail =
+            |e: &dyn std::fmt::Debug| Error::LinearSolve { step: 0, reason: format!("{e:?}") };
+        let symbolic = factorize_symbolic_cholesky(
             SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx),
             Side::Lower,
+            SymmetricOrdering::Amd,
+            Default::default(),
         )
-        .map_err(|e| Error::LinearSolve { step: 0, reason: format!("{e:?}") })?;
+        .map_err(|e| fail(&e))?;
+        let work = MemBuffer::try_new(
+            symbolic
+                .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
+                .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
+        )
+        .map_err(|e| fail(&e))?;
         let values = vec![0.0; row_idx.len()];
+        let factor = vec![0.0; symbolic.len_val()];
         Ok(ImplicitPressure {
             col_ptr,
             row_idx,
@@ -76,14 +95,22 @@ impl ImplicitPressure {
             entry_throats,
             symbolic,
             values,
-            factor: None,
+            factor,
+            factored: false,
+            work,
             factorisations: 0,
             reuse_iterations: 0,
         })
     }
 
+    /// Marks the factorisation as stale: the couplings are about to change.
+    pub(crate) fn forget(&mut self) {
+        self.factored = false;
+    }
+
     /// Solves `diagonal[i] p_i − Σ_j coupling(t) p_j = rhs[i]` in place of `rhs`, where
-    /// `coupling(t)` is the conductance of throat t between two unknown pores (0 to decouple).
+    /// `coupling(t)` is the conductance of throat t between two unknown pores (0 to decouple),
+    /// and keeps the factorisation for [`ImplicitPressure::resolve`].
     pub(crate) fn solve(
         &mut self,
         step: usize,
@@ -102,15 +129,31 @@ impl ImplicitPressure {
                 };
             }
         }
+        self.factored = false;
         let matrix = SparseColMatRef::new(
             SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx),
             &self.values,
         );
-        let llt = Llt::try_new_with_symbolic(self.symbolic.clone(), matrix, Side::Lower)
+        let llt = self
+            .symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut self.factor,
+                matrix,
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut self.work),
+                Default::default(),
+            )
             .map_err(|e| Error::LinearSolve { step, reason: format!("{e:?}") })?;
+        llt.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.work),
+        );
         self.factorisations += 1;
-        llt.solve_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1));
-        self.factor = Some((llt, diagonal.to_vec()));
+        self.factored = true;
         Ok(())
     }
 
@@ -129,11 +172,12 @@ impl ImplicitPressure {
         x.iter().zip(y.iter()).map(|(a, b)| a * b).sum()
     }
 
-    /// Solves `diagonal[i] p_i − Σ_j coupling(t) p_j = rhs[i]` for the couplings of the last
+    /// Solves `diagonal[i] p_i − Σ_j coupling(t) p_j = rhs[i]` for the couplings of this step's
     /// [`ImplicitPressure::solve`] and a new `diagonal`, by conjugate gradients preconditioned
-    /// with the last factorisation, from the guess in `x`, until Σ|residual| ≤ `tolerance` and
-    /// |Σ residual| ≤ `sum_tolerance`. Ok(false), `x` unspecified, when there is no
-    /// factorisation or it did not converge within [`MAX_REUSE_ITERATIONS`]: factorise then.
+    /// with that factorisation, from the guess in `x`, until Σ|residual| ≤ `tolerance` and
+    /// |Σ residual| ≤ `sum_tolerance` (the test of the CG solver). Ok(false), `x` unspecified,
+    /// when there is no factorisation for this step's couplings or it did not converge within
+    /// [`MAX_REUSE_ITERATIONS`]: factorise then.
     pub(crate) fn resolve(
         &mut self,
         diagonal: &[f64],
@@ -142,25 +186,36 @@ impl ImplicitPressure {
         tolerance: f64,
         sum_tolerance: f64,
     ) -> bool {
-        let Some((llt, _)) = &self.factor else { return false };
+        if !self.factored {
+            return false;
+        }
         let n = diagonal.len();
         let mut product = vec![0.0; n];
         let _ = self.multiply(diagonal, x, &mut product);
         let mut residual: Vec<f64> = rhs.iter().zip(&product).map(|(b, ax)| b - ax).collect();
-        let precondition = |r: &[f64], z: &mut Vec<f64>| {
+        let mut work =
+            std::mem::replace(&mut self.work, MemBuffer::new(faer::dyn_stack::StackReq::EMPTY));
+        let llt = LltRef::<'_, usize, f64>::new(&self.symbolic, &self.factor);
+        let mut precondition = |r: &[f64], z: &mut Vec<f64>| {
             z.copy_from_slice(r);
-            llt.solve_in_place(MatMut::from_column_major_slice_mut(z, n, 1));
+            llt.solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(z, n, 1),
+                Par::Seq,
+                MemStack::new(&mut work),
+            );
         };
         let mut z = vec![0.0; n];
         precondition(&residual, &mut z);
         let mut direction = z.clone();
         let mut rz: f64 = residual.iter().zip(&z).map(|(r, z)| r * z).sum();
+        let mut converged = None;
         for iteration in 0..=MAX_REUSE_ITERATIONS {
             let norm: f64 = residual.iter().map(|r| r.abs()).sum();
             let sum: f64 = residual.iter().sum();
             if norm <= tolerance && sum.abs() <= sum_tolerance {
-                self.reuse_iterations += iteration;
-                return true;
+                converged = Some(iteration);
+                break;
             }
             if iteration == MAX_REUSE_ITERATIONS || !norm.is_finite() {
                 break;
@@ -179,7 +234,11 @@ impl ImplicitPressure {
             }
             rz = rz_next;
         }
-        false
+        self.work = work;
+        if let Some(iterations) = converged {
+            self.reuse_iterations += iterations;
+        }
+        converged.is_some()
     }
 }
 
@@ -228,14 +287,16 @@ mod tests {
         for (a, b) in x.iter().zip(&exact) {
             assert!((a - b).abs() < 1e-11 * b.abs().max(1.0), "{a} vs {b}");
         }
-        // A diagonal far from the factorised one does not converge in the allowed iterations:
-        // the caller is told to factorise.
+        // A diagonal far from the factorised one (Δt₀/Δt = 5e6) does not converge in the
+        // allowed iterations to the drainage's own tolerance: the caller is told to factorise.
         let (d2, b2) = system(&net, 1e6);
         let mut y = vec![0.0; x.len()];
         let scale: f64 = b2.iter().map(|b| b.abs()).sum();
-        assert!(!solver.resolve(&d2, &b2, &mut y, 1e-15 * scale, 1e-16 * scale));
-        // Without a factorisation there is nothing to reuse.
+        assert!(!solver.resolve(&d2, &b2, &mut y, 1e-9 * scale, 1e-14 * scale));
+        // After `forget` (new couplings) or without a factorisation there is nothing to reuse.
+        solver.forget();
+        assert!(!solver.resolve(&d1, &b1, &mut x, f64::INFINITY, f64::INFINITY));
         let mut fresh = ImplicitPressure::new(&net).unwrap();
-        assert!(!fresh.resolve(&d1, &b1, &mut y, 1.0, 1.0));
+        assert!(!fresh.resolve(&d1, &b1, &mut y, f64::INFINITY, f64::INFINITY));
     }
 }

@@ -100,12 +100,18 @@ impl Network {
             return Err(Error::field("pores.x", "the network has no pores"));
         }
         // Pores and throats are u32 in the adjacency, and its 2M entries are u32-indexed.
-        if n > u32::MAX as usize || data.throat_pore1.len() > (u32::MAX / 2) as usize {
-            return Err(Error::field("pores.x", "more than 2³² pores or 2³¹ throats"));
+        if n > u32::MAX as usize {
+            return Err(Error::field("pores.x", format!("{n} pores, at most {}", u32::MAX)));
+        }
+        let m = data.throat_pore1.len();
+        if m > (u32::MAX / 2) as usize {
+            return Err(Error::field(
+                "throats.pore1",
+                format!("{m} throats, at most {}", u32::MAX / 2),
+            ));
         }
         check_len("pores.y", data.pore_y.len(), n, "pores.x")?;
         check_len("pores.volume", data.pore_volume.len(), n, "pores.x")?;
-        let m = data.throat_pore1.len();
         check_len("throats.pore2", data.throat_pore2.len(), m, "throats.pore1")?;
         check_len("throats.aperture", data.throat_aperture.len(), m, "throats.pore1")?;
         check_len("throats.length", data.throat_length.len(), m, "throats.pore1")?;

@@ -106,8 +106,9 @@ pub enum LinearSolver {
     /// Warm-started conjugate gradients with a MIC(0) preconditioner (a step changes the
     /// pressures little, so few iterations are needed).
     ConjugateGradient,
-    /// faer sparse Cholesky: the symbolic factorisation is computed once per run and the
-    /// numeric one redone for every solve.
+    /// faer sparse Cholesky on one thread: the symbolic factorisation is computed once per run,
+    /// the numeric one once per step, and the step's further arrival-search solves (a changed
+    /// diagonal) run CG preconditioned by it, factorising again only if that does not converge.
     Cholesky,
 }
 
@@ -247,8 +248,8 @@ pub struct Drainage {
 
 /// The implicit update's linear solver.
 enum ImplicitSolver {
-    Direct(ImplicitPressure),
-    Iterative(ConjugateGradient),
+    Direct(Box<ImplicitPressure>),
+    Iterative(Box<ConjugateGradient>),
 }
 
 /// CG stops when Σ|residual| ≤ this × Σ|rhs| over the water pores (the pressures' accuracy) …
@@ -357,10 +358,10 @@ pub fn drain(
     };
     let mut implicit = match (controls.scheme, solver_choice) {
         (PressureScheme::Implicit { .. }, LinearSolver::Cholesky) => {
-            Some(ImplicitSolver::Direct(ImplicitPressure::new(network)?))
+            Some(ImplicitSolver::Direct(Box::new(ImplicitPressure::new(network)?)))
         }
         (PressureScheme::Implicit { .. }, _) => {
-            Some(ImplicitSolver::Iterative(ConjugateGradient::new(network)))
+            Some(ImplicitSolver::Iterative(Box::new(ConjugateGradient::new(network))))
         }
         (PressureScheme::Explicit { .. }, _) => None,
     };
@@ -576,8 +577,9 @@ pub fn drain(
                     let (a, b) = network.throat_pores(t);
                     if unknown(a) && unknown(b) { water_conductance[t] } else { 0.0 }
                 };
-                if let ImplicitSolver::Iterative(cg) = solver {
-                    cg.set_couplings(network, coupling);
+                match solver {
+                    ImplicitSolver::Iterative(cg) => cg.set_couplings(network, coupling),
+                    ImplicitSolver::Direct(direct) => direct.forget(),
                 }
                 for i in 0..n {
                     solution[i] = old[i] - p0;
@@ -609,16 +611,15 @@ pub fn drain(
                     }
                     match solver {
                         ImplicitSolver::Direct(direct) => {
-                            // Later solves of the search change only the diagonal: the last
-                            // factorisation preconditions them.
-                            let reused = searches > 0
-                                && direct.resolve(
-                                    &diagonal,
-                                    &rhs,
-                                    &mut solution,
-                                    CG_RELATIVE_TOLERANCE * scale,
-                                    CG_BALANCE_TOLERANCE * scale,
-                                );
+                            // Later solves of the search change only the diagonal: the
+                            // step's factorisation preconditions them.
+                            let reused = direct.resolve(
+                                &diagonal,
+                                &rhs,
+                                &mut solution,
+                                CG_RELATIVE_TOLERANCE * scale,
+                                CG_BALANCE_TOLERANCE * scale,
+                            );
                             if !reused {
                                 solution.copy_from_slice(&rhs);
                                 direct.solve(steps, &diagonal, coupling, &mut solution)?;
@@ -642,7 +643,7 @@ pub fn drain(
                         }
                     }
                     if switch_to_cholesky {
-                        *solver = ImplicitSolver::Direct(ImplicitPressure::new(network)?);
+                        *solver = ImplicitSolver::Direct(Box::new(ImplicitPressure::new(network)?));
                         switch_to_cholesky = false;
                     }
                     linear_solves += 1;

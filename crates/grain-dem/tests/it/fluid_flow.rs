@@ -1,10 +1,10 @@
 //! The pore-fluid network: explicit and backward-Euler steps agree, the steady state, the
 //! explicit stability limit (V13), undrained compression through −δV_p (Eq 11), the volume
-//! balance (V14) and bad input.
+//! balance (V14), V1's boundary offsets and bad input.
 
 use grain_dem::{
     DomainMerging, Error, FluidBoundary, FluidProperties, PoreFluid, PoreNetwork, Side, StepCheck,
-    ThroatEnd,
+    ThroatEnd, UniaxialFlowTest,
 };
 use proptest::prelude::*;
 
@@ -292,4 +292,27 @@ proptest! {
             }
         }
     }
+}
+
+#[test]
+fn a_homogeneous_pack_has_no_boundary_offset_and_a_random_one_has() -> Result<(), Error> {
+    // The hexagonal lattice's steady profile is straight up to both drained boundaries; the
+    // V1 driver's boundary offsets measure how far a pack's layer next to a boundary is off
+    // the line (docs/grain-dem-fluids.md, "Why the early τ fail"). Measured at 300 grains:
+    // lattice −2.8e-4 / 1.0e-4, settled −2.9e-3 / −2.7e-3 (top / bottom).
+    let test = UniaxialFlowTest::report(300);
+    let lattice = test.run_on(&test.lattice_bed()?)?;
+    assert!(
+        lattice.boundary_offsets.iter().all(|o| o.abs() < 1e-3),
+        "{:?}",
+        lattice.boundary_offsets
+    );
+    let settled = test.run_on(&test.settled_bed()?)?;
+    assert!(settled.boundary_offsets.iter().all(|o| o.is_finite()));
+    assert!(
+        settled.boundary_offsets.iter().any(|o| o.abs() > 1e-3),
+        "{:?}",
+        settled.boundary_offsets
+    );
+    Ok(())
 }

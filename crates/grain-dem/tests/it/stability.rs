@@ -30,7 +30,7 @@ fn a_run_is_refused_when_a_new_contact_lowers_the_limit() -> Result<(), Error> {
 }
 
 /// A dense hexagonal bed of `n` slightly overlapping disks of two sizes resting in a box.
-fn hex_bed(n: usize) -> Result<Assembly, Error> {
+pub(crate) fn hex_bed(n: usize) -> Result<Assembly, Error> {
     let columns = 80;
     let (mut pos, mut rad) = (vec![], vec![]);
     for k in 0..n {

@@ -87,25 +87,36 @@ fn water_volume_balances_for_both_schemes() {
 
 #[test]
 fn same_run_same_bits_on_one_and_two_threads() {
-    let net = SquareLattice::report(15, 0.5, Injection::Centre).build(6).unwrap();
-    let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| {
-            drain(
-                &net,
-                params(1e-2, 15),
-                DrainageControls {
-                    scheme: PressureScheme::Implicit { max_step: 1e-9 },
-                    ..DrainageControls::EXPLICIT
-                },
-            )
-            .unwrap()
-        })
-    };
-    let (a, b) = (run(1), run(2));
-    assert_eq!(a.events.len(), b.events.len());
-    assert!(a.pressure.iter().zip(&b.pressure).all(|(x, y)| x.to_bits() == y.to_bits()));
-    assert!(a.time.to_bits() == b.time.to_bits());
+    // The default solver on a small lattice, and the Cholesky path (its factorisations and the
+    // factor-preconditioned arrival solves) on one large enough for faer's supernodal code.
+    for (size, linear_solver, invasions) in
+        [(15, LinearSolver::Automatic, usize::MAX), (61, LinearSolver::Cholesky, 60)]
+    {
+        let net = SquareLattice::report(size, 0.5, Injection::Centre).build(6).unwrap();
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                drain(
+                    &net,
+                    params(1e-2, size),
+                    DrainageControls {
+                        scheme: PressureScheme::Implicit { max_step: 1e-9 },
+                        linear_solver,
+                        max_invasions: invasions,
+                        ..DrainageControls::EXPLICIT
+                    },
+                )
+                .unwrap()
+            })
+        };
+        let (a, b) = (run(1), run(2));
+        assert_eq!(a.events.len(), b.events.len());
+        assert!(a.pressure.iter().zip(&b.pressure).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(a.time.to_bits() == b.time.to_bits());
+        if linear_solver == LinearSolver::Cholesky {
+            assert!(a.linear_solves > a.factorisations, "the arrival solves reuse the factor");
+        }
+    }
 }
 
 /// Regression (round 2): a backward-Euler step sized by the old-pressure flow ended short of
