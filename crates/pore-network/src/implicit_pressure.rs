@@ -11,6 +11,7 @@
 //! between 1 and Δt₀/Δt, so a few iterations reach the tolerance when Δt changed little or the
 //! storage is weak against the conductances (low Ca).
 
+use crate::pressure_cg::{CgVectors, conjugate_gradients};
 use crate::{Error, Network};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
@@ -190,55 +191,35 @@ impl ImplicitPressure {
             return false;
         }
         let n = diagonal.len();
-        let mut product = vec![0.0; n];
-        let _ = self.multiply(diagonal, x, &mut product);
-        let mut residual: Vec<f64> = rhs.iter().zip(&product).map(|(b, ax)| b - ax).collect();
-        let mut work =
+        let mut buffer =
             std::mem::replace(&mut self.work, MemBuffer::new(faer::dyn_stack::StackReq::EMPTY));
         let llt = LltRef::<'_, usize, f64>::new(&self.symbolic, &self.factor);
-        let mut precondition = |r: &[f64], z: &mut Vec<f64>| {
-            z.copy_from_slice(r);
-            llt.solve_in_place_with_conj(
-                Conj::No,
-                MatMut::from_column_major_slice_mut(z, n, 1),
-                Par::Seq,
-                MemStack::new(&mut work),
-            );
-        };
-        let mut z = vec![0.0; n];
-        precondition(&residual, &mut z);
-        let mut direction = z.clone();
-        let mut rz: f64 = residual.iter().zip(&z).map(|(r, z)| r * z).sum();
-        let mut converged = None;
-        for iteration in 0..=MAX_REUSE_ITERATIONS {
-            let norm: f64 = residual.iter().map(|r| r.abs()).sum();
-            let sum: f64 = residual.iter().sum();
-            if norm <= tolerance && sum.abs() <= sum_tolerance {
-                converged = Some(iteration);
-                break;
+        let outcome = conjugate_gradients(
+            x,
+            rhs,
+            [tolerance, sum_tolerance],
+            MAX_REUSE_ITERATIONS,
+            &mut CgVectors::default(),
+            |v, av| self.multiply(diagonal, v, av),
+            |r, z| {
+                z.copy_from_slice(r);
+                llt.solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(z, n, 1),
+                    Par::Seq,
+                    MemStack::new(&mut buffer),
+                );
+                r.iter().zip(z.iter()).map(|(r, z)| r * z).sum()
+            },
+        );
+        self.work = buffer;
+        match outcome {
+            Ok(iterations) => {
+                self.reuse_iterations += iterations;
+                true
             }
-            if iteration == MAX_REUSE_ITERATIONS || !norm.is_finite() {
-                break;
-            }
-            let curvature = self.multiply(diagonal, &direction, &mut product);
-            let alpha = rz / curvature;
-            for i in 0..n {
-                x[i] += alpha * direction[i];
-                residual[i] -= alpha * product[i];
-            }
-            precondition(&residual, &mut z);
-            let rz_next: f64 = residual.iter().zip(&z).map(|(r, z)| r * z).sum();
-            let beta = rz_next / rz;
-            for (d, &zi) in direction.iter_mut().zip(&z) {
-                *d = zi + beta * *d;
-            }
-            rz = rz_next;
+            Err(_) => false,
         }
-        self.work = work;
-        if let Some(iterations) = converged {
-            self.reuse_iterations += iterations;
-        }
-        converged.is_some()
     }
 }
 

@@ -26,10 +26,7 @@ pub(crate) struct ConjugateGradient {
     /// 1/d_i of the MIC(0) pivots (a multiplication in the sweeps instead of a division on
     /// their dependency chain) [1/rows' units].
     inverse_pivot: Vec<f64>,
-    residual: Vec<f64>,
-    preconditioned: Vec<f64>,
-    direction: Vec<f64>,
-    product: Vec<f64>,
+    work: CgVectors,
     /// CG iterations over all solves.
     pub(crate) iterations: usize,
     /// Solves done.
@@ -51,10 +48,7 @@ impl ConjugateGradient {
             entries: Vec::with_capacity(2 * network.throat_count()),
             upper_sum: vec![0.0; n],
             inverse_pivot: vec![0.0; n],
-            residual: vec![0.0; n],
-            preconditioned: vec![0.0; n],
-            direction: vec![0.0; n],
-            product: vec![0.0; n],
+            work: CgVectors::default(),
             iterations: 0,
             solves: 0,
         }
@@ -156,55 +150,109 @@ impl ConjugateGradient {
                 x[i] = rhs[i] / diagonal[i];
             }
         }
-        let mut product = std::mem::take(&mut self.product);
-        let mut preconditioned = std::mem::take(&mut self.preconditioned);
-        let _ = self.multiply(diagonal, x, &mut product);
-        let (mut norm, mut sum) = (0.0, 0.0);
-        for i in 0..n {
-            let r = rhs[i] - product[i];
-            self.residual[i] = r;
-            norm += r.abs();
-            sum += r;
-        }
-        let mut rz = self.precondition(&self.residual, &mut preconditioned);
-        self.direction.copy_from_slice(&preconditioned);
-        let mut iterations = 0;
+        let mut work = std::mem::take(&mut self.work);
         let limit = MAX_ITERATIONS_PER_PORE * n + 10;
-        let outcome = loop {
-            if norm <= tolerance && sum.abs() <= sum_tolerance {
-                break Ok(iterations);
+        let outcome = conjugate_gradients(
+            x,
+            rhs,
+            [tolerance, sum_tolerance],
+            limit,
+            &mut work,
+            |v, av| self.multiply(diagonal, v, av),
+            |r, z| self.precondition(r, z),
+        );
+        self.work = work;
+        match outcome {
+            Ok(iterations) => {
+                self.iterations += iterations;
+                Ok(iterations)
             }
-            if iterations >= limit || !norm.is_finite() {
-                break Err(Error::LinearSolve {
+            Err(CgStalled { iterations, norm, sum }) => {
+                self.iterations += iterations;
+                Err(Error::LinearSolve {
                     step,
                     reason: format!(
                         "conjugate gradients: residual {norm:e} (sum {sum:e}) above \
                          {tolerance:e} ({sum_tolerance:e}) after {iterations} iterations"
                     ),
-                });
+                })
             }
-            let curvature = self.multiply(diagonal, &self.direction, &mut product);
-            let alpha = rz / curvature;
-            (norm, sum) = (0.0, 0.0);
-            for i in 0..n {
-                x[i] += alpha * self.direction[i];
-                let r = self.residual[i] - alpha * product[i];
-                self.residual[i] = r;
-                norm += r.abs();
-                sum += r;
-            }
-            let rz_next = self.precondition(&self.residual, &mut preconditioned);
-            let beta = rz_next / rz;
-            for (d, &z) in self.direction.iter_mut().zip(&preconditioned) {
-                *d = z + beta * *d;
-            }
-            rz = rz_next;
-            iterations += 1;
-        };
-        self.product = product;
-        self.preconditioned = preconditioned;
-        self.iterations += iterations;
-        outcome
+        }
+    }
+}
+
+/// The work vectors of [`conjugate_gradients`] (resized to the system on each call).
+#[derive(Default)]
+pub(crate) struct CgVectors {
+    residual: Vec<f64>,
+    preconditioned: Vec<f64>,
+    direction: Vec<f64>,
+    product: Vec<f64>,
+}
+
+/// Where [`conjugate_gradients`] stopped without meeting its tolerances.
+pub(crate) struct CgStalled {
+    /// Iterations taken.
+    pub(crate) iterations: usize,
+    /// Σ|residual| and Σ residual at the end [rows' units].
+    pub(crate) norm: f64,
+    pub(crate) sum: f64,
+}
+
+/// Preconditioned conjugate gradients on A x = rhs from the guess in `x` (overwritten), with
+/// `multiply(v, Av)` returning v·Av and `precondition(r, z)` setting z = M⁻¹r and returning r·z,
+/// until Σ|residual| ≤ `tolerances[0]` and |Σ residual| ≤ `tolerances[1]` (in the rows' units;
+/// the sum is a conservation defect when the rows are pore balances). Returns the iterations
+/// taken, or where it stood after `limit` iterations or at a non-finite residual.
+pub(crate) fn conjugate_gradients(
+    x: &mut [f64],
+    rhs: &[f64],
+    tolerances: [f64; 2],
+    limit: usize,
+    work: &mut CgVectors,
+    mut multiply: impl FnMut(&[f64], &mut [f64]) -> f64,
+    mut precondition: impl FnMut(&[f64], &mut [f64]) -> f64,
+) -> Result<usize, CgStalled> {
+    let n = x.len();
+    let CgVectors { residual, preconditioned, direction, product } = work;
+    for v in [&mut *residual, &mut *preconditioned, &mut *direction, &mut *product] {
+        v.resize(n, 0.0);
+    }
+    let _ = multiply(x, product);
+    let (mut norm, mut sum) = (0.0, 0.0);
+    for i in 0..n {
+        let r = rhs[i] - product[i];
+        residual[i] = r;
+        norm += r.abs();
+        sum += r;
+    }
+    let mut rz = precondition(residual, preconditioned);
+    direction.copy_from_slice(preconditioned);
+    let mut iterations = 0;
+    loop {
+        if norm <= tolerances[0] && sum.abs() <= tolerances[1] {
+            return Ok(iterations);
+        }
+        if iterations >= limit || !norm.is_finite() {
+            return Err(CgStalled { iterations, norm, sum });
+        }
+        let curvature = multiply(direction, product);
+        let alpha = rz / curvature;
+        (norm, sum) = (0.0, 0.0);
+        for i in 0..n {
+            x[i] += alpha * direction[i];
+            let r = residual[i] - alpha * product[i];
+            residual[i] = r;
+            norm += r.abs();
+            sum += r;
+        }
+        let rz_next = precondition(residual, preconditioned);
+        let beta = rz_next / rz;
+        for (d, &z) in direction.iter_mut().zip(preconditioned.iter()) {
+            *d = z + beta * *d;
+        }
+        rz = rz_next;
+        iterations += 1;
     }
 }
 
