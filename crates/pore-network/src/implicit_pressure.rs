@@ -36,6 +36,8 @@ pub(crate) struct ImplicitPressure {
     /// Whether `factor` holds the couplings of the current step ([`ImplicitPressure::forget`]
     /// clears it when they change).
     factored: bool,
+    /// 1 on the rows with couplings, 0 on the rest: the balance correction's mode.
+    balance: Vec<f64>,
     work: MemBuffer,
     /// How many numeric factorisations reused the symbolic one.
     pub(crate) factorisations: usize,
@@ -98,6 +100,7 @@ impl ImplicitPressure {
             values,
             factor,
             factored: false,
+            balance: vec![0.0; n],
             work,
             factorisations: 0,
             reuse_iterations: 0,
@@ -121,6 +124,7 @@ impl ImplicitPressure {
     ) -> Result<(), Error> {
         let n = diagonal.len();
         for (j, &d) in diagonal.iter().enumerate() {
+            let mut coupled = false;
             for k in self.col_ptr[j]..self.col_ptr[j + 1] {
                 let throats = &self.entry_throats[self.entry_start[k]..self.entry_start[k + 1]];
                 self.values[k] = if throats == [u32::MAX] {
@@ -128,7 +132,9 @@ impl ImplicitPressure {
                 } else {
                     -throats.iter().map(|&t| coupling(t as usize)).sum::<f64>()
                 };
+                coupled |= throats != [u32::MAX] && self.values[k] != 0.0;
             }
+            self.balance[j] = if coupled { 1.0 } else { 0.0 };
         }
         self.factored = false;
         let matrix = SparseColMatRef::new(
@@ -200,6 +206,7 @@ impl ImplicitPressure {
             [tolerance, sum_tolerance],
             MAX_REUSE_ITERATIONS,
             &mut CgVectors::default(),
+            &self.balance,
             |v, av| self.multiply(diagonal, v, av),
             |r, z| {
                 z.copy_from_slice(r);

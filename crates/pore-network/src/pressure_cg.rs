@@ -16,16 +16,23 @@ use crate::{Error, Network};
 /// The couplings of the current matrix (CSR by row; in each row the lower neighbours first),
 /// the preconditioner's pivots and the CG work vectors.
 pub(crate) struct ConjugateGradient {
-    /// Row i is `entries[start[i]..start[i + 1]]`, its lower part `entries[start[i]..split[i]]`.
-    start: Vec<usize>,
-    split: Vec<usize>,
-    /// (column, c = −a_ij) [rows' units].
-    entries: Vec<(u32, f64)>,
+    /// Row i is `start[i]..start[i + 1]` in `columns` / `couplings` / `scaled`, its lower part
+    /// `start[i]..split[i]`.
+    start: Vec<u32>,
+    split: Vec<u32>,
+    /// Column of each entry.
+    columns: Vec<u32>,
+    /// c = −a_ij per entry [rows' units].
+    couplings: Vec<f64>,
+    /// c_ij / d_i per entry (d the MIC(0) pivots): with these each row of the two triangular
+    /// sweeps is one dependent multiply-add on the previous row's result [-].
+    scaled: Vec<f64>,
     /// Σ_{j>k} c_kj per row [rows' units].
     upper_sum: Vec<f64>,
-    /// 1/d_i of the MIC(0) pivots (a multiplication in the sweeps instead of a division on
-    /// their dependency chain) [1/rows' units].
+    /// 1/d_i of the MIC(0) pivots [1/rows' units].
     inverse_pivot: Vec<f64>,
+    /// 1 on the rows with couplings, 0 on the rest: the balance correction's mode.
+    balance: Vec<f64>,
     work: CgVectors,
     /// CG iterations over all solves.
     pub(crate) iterations: usize,
@@ -45,13 +52,22 @@ impl ConjugateGradient {
         ConjugateGradient {
             start: vec![0; n + 1],
             split: vec![0; n],
-            entries: Vec::with_capacity(2 * network.throat_count()),
+            columns: Vec::with_capacity(2 * network.throat_count()),
+            couplings: Vec::with_capacity(2 * network.throat_count()),
+            scaled: Vec::with_capacity(2 * network.throat_count()),
             upper_sum: vec![0.0; n],
             inverse_pivot: vec![0.0; n],
+            balance: vec![0.0; n],
             work: CgVectors::default(),
             iterations: 0,
             solves: 0,
         }
+    }
+
+    /// The entries of row `i`, and where its upper part begins.
+    #[inline]
+    fn row(&self, i: usize) -> (std::ops::Range<usize>, usize) {
+        (self.start[i] as usize..self.start[i + 1] as usize, self.split[i] as usize)
     }
 
     /// Sets the off-diagonal couplings: `coupling(t)` is the conductance of throat t between two
@@ -59,31 +75,37 @@ impl ConjugateGradient {
     /// changes the diagonal (a time-step search) sets them once.
     pub(crate) fn set_couplings(&mut self, network: &Network, coupling: impl Fn(usize) -> f64) {
         let n = network.pore_count();
-        self.entries.clear();
+        self.columns.clear();
+        self.couplings.clear();
+        let mut row: Vec<(u32, f64)> = Vec::new();
         for i in 0..n {
-            self.start[i] = self.entries.len();
-            let row_start = self.entries.len();
-            for (t, j) in network.neighbours(i) {
-                let c = coupling(t);
-                if c != 0.0 {
-                    self.entries.push((j as u32, c));
-                }
-            }
-            // Lower neighbours first (stable: parallel throats keep their order).
-            self.entries[row_start..].sort_by_key(|e| e.0 > i as u32);
-            let lower = self.entries[row_start..].iter().filter(|e| (e.0 as usize) < i).count();
-            self.split[i] = row_start + lower;
-            self.upper_sum[i] = self.entries[row_start + lower..].iter().map(|e| e.1).sum();
+            self.start[i] = self.columns.len() as u32;
+            row.clear();
+            row.extend(
+                network.neighbours(i).map(|(t, j)| (j as u32, coupling(t))).filter(|e| e.1 != 0.0),
+            );
+            // Lower neighbours first, in increasing column order, then the upper ones in
+            // decreasing order: a sweep meets its neighbour i ∓ 1 last (stable: parallel
+            // throats keep their order).
+            row.sort_by_key(|e| if e.0 < i as u32 { (0, e.0) } else { (1, u32::MAX - e.0) });
+            let lower = row.iter().filter(|e| (e.0 as usize) < i).count();
+            self.split[i] = self.start[i] + lower as u32;
+            self.upper_sum[i] = row[lower..].iter().map(|e| e.1).sum();
+            self.balance[i] = if row.is_empty() { 0.0 } else { 1.0 };
+            self.columns.extend(row.iter().map(|e| e.0));
+            self.couplings.extend(row.iter().map(|e| e.1));
         }
-        self.start[n] = self.entries.len();
+        self.start[n] = self.columns.len() as u32;
+        self.scaled.resize(self.couplings.len(), 0.0);
     }
 
     /// y = A x; returns x·y.
     fn multiply(&self, diagonal: &[f64], x: &[f64], y: &mut [f64]) -> f64 {
         let mut dot = 0.0;
         for (i, yi) in y.iter_mut().enumerate() {
+            let (entries, _) = self.row(i);
             let mut v = diagonal[i] * x[i];
-            for &(j, c) in &self.entries[self.start[i]..self.start[i + 1]] {
+            for (&j, &c) in self.columns[entries.clone()].iter().zip(&self.couplings[entries]) {
                 v -= c * x[j as usize];
             }
             *yi = v;
@@ -92,38 +114,64 @@ impl ConjugateGradient {
         dot
     }
 
-    /// The MIC(0) pivots of the matrix with this diagonal.
+    /// The MIC(0) pivots of the matrix with this diagonal, and the pivot-scaled couplings.
     fn factor(&mut self, diagonal: &[f64]) {
         for (i, &a_ii) in diagonal.iter().enumerate() {
+            let (entries, split) = self.row(i);
             let mut d = a_ii;
-            for &(k, c) in &self.entries[self.start[i]..self.split[i]] {
+            for (&k, &c) in
+                self.columns[entries.start..split].iter().zip(&self.couplings[entries.start..split])
+            {
                 let k = k as usize;
                 d -= c
                     * self.inverse_pivot[k]
                     * ((1.0 - RELAXATION) * c + RELAXATION * self.upper_sum[k]);
             }
             // Safeguard: a pivot that is not clearly positive falls back to the diagonal.
-            self.inverse_pivot[i] = 1.0 / if d > 1e-3 * a_ii { d } else { a_ii };
+            let inverse = 1.0 / if d > 1e-3 * a_ii { d } else { a_ii };
+            self.inverse_pivot[i] = inverse;
+            for (s, &c) in self.scaled[entries.clone()].iter_mut().zip(&self.couplings[entries]) {
+                *s = c * inverse;
+            }
         }
     }
 
-    /// z = M⁻¹ r: forward (D + L) w = r, then backward (D + Lᵀ) z = D w; returns r·z.
+    /// z = M⁻¹ r: forward (D + L) w = r, then backward (D + Lᵀ) z = D w; returns r·z. With
+    /// s = c/d: w_i = r_i/d_i + Σ_{k<i} s_ik w_k and z_i = w_i + Σ_{j>i} s_ij z_j.
+    ///
+    /// The row's neighbour i ∓ 1, met last, is taken from a register rather than reloaded from
+    /// `z` just after it was stored: that is the sweeps' dependency chain.
     fn precondition(&self, r: &[f64], z: &mut [f64]) -> f64 {
+        let mut last = 0.0;
         for i in 0..r.len() {
-            let mut v = r[i];
-            for &(k, c) in &self.entries[self.start[i]..self.split[i]] {
-                v += c * z[k as usize];
+            let (entries, split) = self.row(i);
+            let mut v = r[i] * self.inverse_pivot[i];
+            let (mut neighbour, mut lower) = (0.0, entries.start..split);
+            if split > entries.start && self.columns[split - 1] as usize + 1 == i {
+                neighbour = self.scaled[split - 1];
+                lower.end -= 1;
             }
-            z[i] = v * self.inverse_pivot[i];
+            for (&k, &s) in self.columns[lower.clone()].iter().zip(&self.scaled[lower]) {
+                v += s * z[k as usize];
+            }
+            last = v + neighbour * last;
+            z[i] = last;
         }
         let mut dot = 0.0;
         for i in (0..r.len()).rev() {
-            let mut v = 0.0;
-            for &(j, c) in &self.entries[self.split[i]..self.start[i + 1]] {
-                v += c * z[j as usize];
+            let (entries, split) = self.row(i);
+            let mut v = z[i];
+            let (mut neighbour, mut upper) = (0.0, split..entries.end);
+            if entries.end > split && self.columns[entries.end - 1] as usize == i + 1 {
+                neighbour = self.scaled[entries.end - 1];
+                upper.end -= 1;
             }
-            z[i] += v * self.inverse_pivot[i];
-            dot += r[i] * z[i];
+            for (&j, &s) in self.columns[upper.clone()].iter().zip(&self.scaled[upper]) {
+                v += s * z[j as usize];
+            }
+            last = v + neighbour * last;
+            z[i] = last;
+            dot += r[i] * last;
         }
         dot
     }
@@ -146,7 +194,7 @@ impl ConjugateGradient {
         self.factor(diagonal);
         // Rows without couplings are exact at once.
         for i in 0..n {
-            if self.start[i] == self.start[i + 1] {
+            if self.balance[i] == 0.0 {
                 x[i] = rhs[i] / diagonal[i];
             }
         }
@@ -158,6 +206,7 @@ impl ConjugateGradient {
             [tolerance, sum_tolerance],
             limit,
             &mut work,
+            &self.balance,
             |v, av| self.multiply(diagonal, v, av),
             |r, z| self.precondition(r, z),
         );
@@ -204,12 +253,21 @@ pub(crate) struct CgStalled {
 /// until Σ|residual| ≤ `tolerances[0]` and |Σ residual| ≤ `tolerances[1]` (in the rows' units;
 /// the sum is a conservation defect when the rows are pore balances). Returns the iterations
 /// taken, or where it stood after `limit` iterations or at a non-finite residual.
+///
+/// Once the norm test holds, a sum still above its tolerance is removed by the Galerkin
+/// correction along `balance` (1 on the coupled rows, 0 on the rest): x ← x + δ e with
+/// δ = eᵀr / eᵀAe, the energy-optimal shift along e, after which eᵀr = 0 to round-off and
+/// Σ|residual| grows by at most |eᵀr| (A e ≥ 0 for these M-matrices); CG then restarts from
+/// the corrected guess if the norm test no longer holds. Without it the sum, whose error mode
+/// is the smoothest one, took ≈ 2.7× the iterations of the norm.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn conjugate_gradients(
     x: &mut [f64],
     rhs: &[f64],
     tolerances: [f64; 2],
     limit: usize,
     work: &mut CgVectors,
+    balance: &[f64],
     mut multiply: impl FnMut(&[f64], &mut [f64]) -> f64,
     mut precondition: impl FnMut(&[f64], &mut [f64]) -> f64,
 ) -> Result<usize, CgStalled> {
@@ -230,6 +288,16 @@ pub(crate) fn conjugate_gradients(
     direction.copy_from_slice(preconditioned);
     let mut iterations = 0;
     loop {
+        if norm <= tolerances[0] && sum.abs() > tolerances[1] {
+            let mode_energy = multiply(balance, product);
+            let mode_residual: f64 = balance.iter().zip(residual.iter()).map(|(e, r)| e * r).sum();
+            if mode_energy > 0.0 {
+                let delta = mode_residual / mode_energy;
+                (norm, sum) = advance(x, residual, delta, balance, product);
+                rz = precondition(residual, preconditioned);
+                direction.copy_from_slice(preconditioned);
+            }
+        }
         if norm <= tolerances[0] && sum.abs() <= tolerances[1] {
             return Ok(iterations);
         }
@@ -238,14 +306,7 @@ pub(crate) fn conjugate_gradients(
         }
         let curvature = multiply(direction, product);
         let alpha = rz / curvature;
-        (norm, sum) = (0.0, 0.0);
-        for i in 0..n {
-            x[i] += alpha * direction[i];
-            let r = residual[i] - alpha * product[i];
-            residual[i] = r;
-            norm += r.abs();
-            sum += r;
-        }
+        (norm, sum) = advance(x, residual, alpha, direction, product);
         let rz_next = precondition(residual, preconditioned);
         let beta = rz_next / rz;
         for (d, &z) in direction.iter_mut().zip(preconditioned.iter()) {
@@ -254,6 +315,25 @@ pub(crate) fn conjugate_gradients(
         rz = rz_next;
         iterations += 1;
     }
+}
+
+/// x ← x + α v and r ← r − α Av (`product` = Av); returns Σ|r| and Σ r.
+fn advance(
+    x: &mut [f64],
+    residual: &mut [f64],
+    alpha: f64,
+    v: &[f64],
+    product: &[f64],
+) -> (f64, f64) {
+    let (mut norm, mut sum) = (0.0, 0.0);
+    for i in 0..x.len() {
+        x[i] += alpha * v[i];
+        let r = residual[i] - alpha * product[i];
+        residual[i] = r;
+        norm += r.abs();
+        sum += r;
+    }
+    (norm, sum)
 }
 
 #[cfg(test)]
@@ -293,6 +373,23 @@ mod tests {
         for (a, b) in x.iter().zip(&direct) {
             assert!((a - b).abs() < 1e-11, "{a} vs {b}");
         }
+        // A norm tolerance 10⁶ looser than the sum's: the balance correction, not extra
+        // iterations, brings the true residual's sum to its tolerance.
+        let scale: f64 = rhs.iter().map(|r| r.abs()).sum();
+        let residual = |cg: &ConjugateGradient, x: &[f64]| {
+            let mut product = vec![0.0; n];
+            cg.multiply(&diagonal, x, &mut product);
+            let r: Vec<f64> = rhs.iter().zip(&product).map(|(b, p)| b - p).collect();
+            (r.iter().sum::<f64>(), r.iter().map(|r| r.abs()).sum::<f64>())
+        };
+        let mut norm_only = vec![0.0; n];
+        let plain = cg.solve(0, &diagonal, &rhs, &mut norm_only, 1e-8 * scale, f64::MAX).unwrap();
+        assert!(residual(&cg, &norm_only).0.abs() > 1e-14 * scale);
+        let mut balanced = vec![0.0; n];
+        let with_sum = cg.solve(0, &diagonal, &rhs, &mut balanced, 1e-8 * scale, 1e-14 * scale);
+        assert_eq!(with_sum.unwrap(), plain);
+        let (sum, norm) = residual(&cg, &balanced);
+        assert!(sum.abs() <= 1e-14 * scale && norm <= 2e-8 * scale, "{sum:e} {norm:e}");
         // Warm start from the solution: no iteration needed.
         assert_eq!(cg.solve(0, &diagonal, &rhs, &mut x, 1e-10, 1e-10).unwrap(), 0);
     }

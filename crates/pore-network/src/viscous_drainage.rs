@@ -187,7 +187,7 @@ pub struct DrainageVolumes {
     /// Water displaced by the moving menisci through the pressure update, Σ q Δt [m³].
     pub injected: f64,
     /// Throat volume taken at once when the implicit scheme's arrival search stops (at most
-    /// 1e-10 of the arriving throat, `drain`): gas injected whose displaced water is not routed
+    /// 1e-8 of the arriving throat, `drain`): gas injected whose displaced water is not routed
     /// through the pressure update, so it is not in `injected` [m³].
     pub arrival_slivers: f64,
     /// Water that left through the fixed-pressure pores [m³].
@@ -258,8 +258,16 @@ const CG_RELATIVE_TOLERANCE: f64 = 1e-9;
 /// Σ residual × Δt.
 const CG_BALANCE_TOLERANCE: f64 = 1e-14;
 /// An arrival is located when |ln φ| ≤ this: the sliver left is at most this fraction of the
-/// throat [-].
-const ARRIVAL_TOLERANCE: f64 = 1e-10;
+/// throat [-]. (1e-10 asked more of φ than pressures solved to `CG_RELATIVE_TOLERANCE` give:
+/// the last secant moves chased solver noise.)
+const ARRIVAL_TOLERANCE: f64 = 1e-8;
+/// The inexact arrival search: a trial solve stops at Σ|residual| ≤ `SEARCH_TOLERANCE_GAIN` ×
+/// (last |ln φ|)² × Σ|rhs|, within [`CG_RELATIVE_TOLERANCE`, `SEARCH_LOOSEST_TOLERANCE`];
+/// the first trial of a step assumes |ln φ| = `SEARCH_FIRST_MISS` (the one-pore model's
+/// typical miss).
+const SEARCH_TOLERANCE_GAIN: f64 = 1e-3;
+const SEARCH_LOOSEST_TOLERANCE: f64 = 1e-5;
+const SEARCH_FIRST_MISS: f64 = 0.3;
 /// The most solves spent locating one arrival; a step that does not converge is taken as it is
 /// (no arrival, ℓ shrinks) and the next step searches again.
 const MAX_ARRIVAL_SEARCHES: usize = 40;
@@ -367,6 +375,8 @@ pub fn drain(
     };
     let (mut base_d, mut base_b, mut diagonal, mut rhs, mut solution) =
         (vec![0.0; n], vec![0.0; n], vec![1.0; n], vec![0.0; n], vec![0.0; n]);
+    // The arrival search's trial before the last (for the warm start's extrapolation).
+    let mut earlier_solution = vec![0.0; n];
     let mut linear_solves = 0;
     let (mut cg_iterations, mut switch_to_cholesky) = (0, false);
     let mut arrival_located = false;
@@ -596,7 +606,31 @@ pub fn drain(
                     (None, None::<(f64, f64)>, None::<(f64, f64)>);
                 let mut searches = 0;
                 arrival_located = false;
+                // Inexact search: a trial Δt only has to tell where the arrival is, so its solve
+                // stops at a tolerance that shrinks with the last |ln φ|; the solve whose pressures
+                // are kept (the step's end) is always redone to `CG_RELATIVE_TOLERANCE`.
+                let (mut tight, mut miss) = (false, SEARCH_FIRST_MISS);
+                // The Δt of `solution` and of `earlier_solution` within this search.
+                let (mut solved_at, mut earlier_at): (Option<f64>, Option<f64>) = (None, None);
                 loop {
+                    // Warm start: from the third trial on, the solution extrapolated linearly in
+                    // Δt from the last two trials (Δt moves by ≲ 1 % there).
+                    if let Some(at) = solved_at.filter(|&at| at != dt) {
+                        let weight = earlier_at.map_or(0.0, |before| (dt - at) / (at - before));
+                        let weight = if weight.is_finite() { weight } else { 0.0 };
+                        for (x, earlier) in solution.iter_mut().zip(earlier_solution.iter_mut()) {
+                            let last = *x;
+                            *x = last + weight * (last - *earlier);
+                            *earlier = last;
+                        }
+                        earlier_at = Some(at);
+                    }
+                    let relative = if tight {
+                        CG_RELATIVE_TOLERANCE
+                    } else {
+                        (SEARCH_TOLERANCE_GAIN * miss * miss)
+                            .clamp(CG_RELATIVE_TOLERANCE, SEARCH_LOOSEST_TOLERANCE)
+                    };
                     let mut scale = 0.0;
                     for i in 0..n {
                         if unknown(i) {
@@ -617,7 +651,7 @@ pub fn drain(
                                 &diagonal,
                                 &rhs,
                                 &mut solution,
-                                CG_RELATIVE_TOLERANCE * scale,
+                                relative * scale,
                                 CG_BALANCE_TOLERANCE * scale,
                             );
                             if !reused {
@@ -631,7 +665,7 @@ pub fn drain(
                                 &diagonal,
                                 &rhs,
                                 &mut solution,
-                                CG_RELATIVE_TOLERANCE * scale,
+                                relative * scale,
                                 CG_BALANCE_TOLERANCE * scale,
                             )?;
                             switch_to_cholesky = controls.linear_solver == LinearSolver::Automatic
@@ -647,9 +681,15 @@ pub fn drain(
                         switch_to_cholesky = false;
                     }
                     linear_solves += 1;
+                    solved_at = Some(dt);
                     searches += 1;
+                    let exact = tight || relative <= CG_RELATIVE_TOLERANCE;
                     if active.is_empty() {
-                        break;
+                        if exact {
+                            break;
+                        }
+                        tight = true;
+                        continue;
                     }
                     let phi = active
                         .iter()
@@ -659,6 +699,14 @@ pub fn drain(
                         })
                         .fold(0.0f64, f64::max);
                     let (x, y) = (dt.ln(), phi.ln());
+                    // Every way out of the search keeps this solve: refine it first.
+                    let stop = y.abs() <= ARRIVAL_TOLERANCE
+                        || searches >= MAX_ARRIVAL_SEARCHES
+                        || !y.is_finite();
+                    if stop && !exact {
+                        tight = true;
+                        continue;
+                    }
                     if y.abs() <= ARRIVAL_TOLERANCE {
                         arrival_located = true;
                         break;
@@ -675,10 +723,14 @@ pub fn drain(
                             })
                             .sum();
                         if carried >= 0.5 * q_target {
+                            if !exact {
+                                tight = true;
+                                continue;
+                            }
                             break;
                         }
                         cap = 0.5 * dt;
-                        (dt, previous, below, above) = (cap, None, None, None);
+                        (dt, previous, below, above, tight) = (cap, None, None, None, false);
                         continue;
                     }
                     if searches >= MAX_ARRIVAL_SEARCHES || !y.is_finite() {
@@ -708,6 +760,7 @@ pub fn drain(
                     }
                     previous = Some((x, y));
                     dt = next.exp().min(cap);
+                    (tight, miss) = (false, y.abs().min(1.0));
                 }
                 for i in (0..n).filter(|&i| unknown(i)) {
                     pressure[i] = solution[i] + p0;
