@@ -33,6 +33,10 @@ pub(crate) struct ConjugateGradient {
     inverse_pivot: Vec<f64>,
     /// 1 on the rows with couplings, 0 on the rest: the balance correction's mode.
     balance: Vec<f64>,
+    /// Whether the pivots belong to the current couplings. They are computed by the first
+    /// solve after [`Self::set_couplings`] and kept for the solves that only change the
+    /// diagonal a little (an arrival search): still an SPD preconditioner, one sweep less.
+    factored: bool,
     work: CgVectors,
     /// CG iterations over all solves.
     pub(crate) iterations: usize,
@@ -58,6 +62,7 @@ impl ConjugateGradient {
             upper_sum: vec![0.0; n],
             inverse_pivot: vec![0.0; n],
             balance: vec![0.0; n],
+            factored: false,
             work: CgVectors::default(),
             iterations: 0,
             solves: 0,
@@ -97,6 +102,7 @@ impl ConjugateGradient {
         }
         self.start[n] = self.columns.len() as u32;
         self.scaled.resize(self.couplings.len(), 0.0);
+        self.factored = false;
     }
 
     /// y = A x; returns x·y.
@@ -191,7 +197,10 @@ impl ConjugateGradient {
     ) -> Result<usize, Error> {
         let n = diagonal.len();
         self.solves += 1;
-        self.factor(diagonal);
+        if !self.factored {
+            self.factor(diagonal);
+            self.factored = true;
+        }
         // Rows without couplings are exact at once.
         for i in 0..n {
             if self.balance[i] == 0.0 {
@@ -294,6 +303,9 @@ pub(crate) fn conjugate_gradients(
             if mode_energy > 0.0 {
                 let delta = mode_residual / mode_energy;
                 (norm, sum) = advance(x, residual, delta, balance, product);
+                if norm <= tolerances[0] && sum.abs() <= tolerances[1] {
+                    return Ok(iterations);
+                }
                 rz = precondition(residual, preconditioned);
                 direction.copy_from_slice(preconditioned);
             }

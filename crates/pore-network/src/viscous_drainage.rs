@@ -344,6 +344,8 @@ pub fn drain(
         (0..m).map(|t| network.area(t) * network.permeability(t) / mu).collect();
     // Water–water throat conductance Ak/(μℓ) with ℓ the throat length [m³/(Pa·s)].
     let water_conductance: Vec<f64> = (0..m).map(|t| conductance[t] / network.length(t)).collect();
+    // Storage c_t V per pore [m³/Pa].
+    let storage_capacity: Vec<f64> = (0..n).map(|i| c_t * network.volume(i)).collect();
     let mut gas = vec![false; n];
     let fixed: Vec<bool> = (0..n).map(|i| network.is_outlet(i)).collect();
     let mut pressure = vec![p0; n];
@@ -352,6 +354,11 @@ pub fn drain(
     for &i in &network.data().inlet {
         gas[i] = true;
     }
+    // Σ G over each pore's water neighbours (kept up to date as pores are invaded).
+    let water_sum_of = |i: usize, gas: &[bool]| -> f64 {
+        network.neighbours(i).filter(|&(_, j)| !gas[j]).map(|(t, _)| water_conductance[t]).sum()
+    };
+    let mut water_sum: Vec<f64> = (0..n).map(|i| water_sum_of(i, &gas)).collect();
     for &i in &network.data().inlet {
         for (t, j) in network.neighbours(i) {
             if !gas[j] {
@@ -465,14 +472,9 @@ pub fn drain(
         }
         let mut limit = f64::INFINITY;
         for i in (0..n).filter(|&i| !gas[i] && !fixed[i]) {
-            let g: f64 = network
-                .neighbours(i)
-                .filter(|&(_, j)| !gas[j])
-                .map(|(t, _)| water_conductance[t])
-                .sum::<f64>()
-                + diag_extra[i];
+            let g = water_sum[i] + diag_extra[i];
             if g > 0.0 {
-                limit = limit.min(c_t * network.volume(i) / g);
+                limit = limit.min(storage_capacity[i] / g);
             }
         }
         min_limit = min_limit.min(limit);
@@ -508,7 +510,7 @@ pub fn drain(
                         one_pore_arrival(
                             g,
                             volume,
-                            c_t * network.volume(i),
+                            storage_capacity[i],
                             drive - (pressure[i] - p0),
                             sum_g * drive - sum_gu,
                             duty.unwrap_or(1.0) * diag_extra[i] + sum_g,
@@ -549,29 +551,18 @@ pub fn drain(
                     if fixed[i] {
                         volumes.outflow += inflow[i] * dt;
                     } else {
-                        pressure[i] = old[i] + inflow[i] * dt / (c_t * network.volume(i));
+                        pressure[i] = old[i] + inflow[i] * dt / storage_capacity[i];
                     }
                 }
             }
             Some(solver) => {
                 // Rows in u = p − p0 (so round-off does not scale with p0), storage apart:
                 // (c_t V/Δt + base_d) u_i − Σ_j G u_j = c_t V/Δt u_i(t) + base_b.
+                // Fixed pores stay at p0, so in u their couplings add nothing to the right side.
                 let unknown = |i: usize| !gas[i] && !fixed[i];
                 for i in 0..n {
-                    (base_d[i], base_b[i]) = (0.0, 0.0);
-                    if !unknown(i) {
-                        continue;
-                    }
-                    let mut d = diag_extra[i];
-                    for (t, j) in network.neighbours(i) {
-                        if !gas[j] {
-                            d += water_conductance[t];
-                            if fixed[j] {
-                                base_b[i] += water_conductance[t] * (old[j] - p0);
-                            }
-                        }
-                    }
-                    base_d[i] = d;
+                    base_b[i] = 0.0;
+                    base_d[i] = if unknown(i) { diag_extra[i] + water_sum[i] } else { 0.0 };
                 }
                 // Held at the threshold (`duty`), the menisci move the fraction θ of the time:
                 // conductance θ g, the explicit update's move/hold alternation in its small-step
@@ -631,10 +622,10 @@ pub fn drain(
                         (SEARCH_TOLERANCE_GAIN * miss * miss)
                             .clamp(CG_RELATIVE_TOLERANCE, SEARCH_LOOSEST_TOLERANCE)
                     };
-                    let mut scale = 0.0;
+                    let (mut scale, per_step) = (0.0, 1.0 / dt);
                     for i in 0..n {
                         if unknown(i) {
-                            let storage = c_t * network.volume(i) / dt;
+                            let storage = storage_capacity[i] * per_step;
                             diagonal[i] = storage + base_d[i];
                             rhs[i] = storage * (old[i] - p0) + base_b[i];
                             scale += rhs[i].abs();
@@ -829,7 +820,7 @@ pub fn drain(
                 continue;
             }
             gas[i] = true;
-            volumes.removed_with_invaded_pores += c_t * network.volume(i) * (pressure[i] - p0);
+            volumes.removed_with_invaded_pores += storage_capacity[i] * (pressure[i] - p0);
             events.push(DrainageEvent {
                 step: events.len() + 1,
                 pore: i,
@@ -839,6 +830,9 @@ pub fn drain(
                 water_pressure: pressure[i],
             });
             pressure[i] = p_gas;
+            for (_, j) in network.neighbours(i) {
+                water_sum[j] = water_sum_of(j, &gas);
+            }
             for (u, j) in network.neighbours(i) {
                 if gas[j] {
                     front.remove(u);
@@ -854,7 +848,7 @@ pub fn drain(
     }
     volumes.stored = (0..n)
         .filter(|&i| !gas[i] && !fixed[i])
-        .map(|i| c_t * network.volume(i) * (pressure[i] - p0))
+        .map(|i| storage_capacity[i] * (pressure[i] - p0))
         .sum();
     for i in (0..n).filter(|&i| gas[i]) {
         pressure[i] = p_gas;
