@@ -63,6 +63,10 @@ def main(network_path, seep_path):
           f"ratio {ip_seconds / seep['ip_seconds']:.1f}x")
     print(f"single-phase flow: OpenPNM {sf_seconds:.4f} s, seep {seep['flow_seconds']:.4f} s, "
           f"ratio {sf_seconds / seep['flow_seconds']:.1f}x; max |dp|/max p = {rel:.2e}")
+    if "flow_reused_seconds" in seep:
+        reused = seep["flow_reused_seconds"]
+        print(f"single-phase flow, seep's kept solver (ordering and symbolic factorisation made "
+              f"once): {reused:.4f} s, ratio {sf_seconds / reused:.1f}x")
 
 
 if __name__ == "__main__":

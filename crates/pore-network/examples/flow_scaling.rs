@@ -1,5 +1,7 @@
 //! Times the single-phase flow solve ([`single_phase_flow`], μ = 1 mPa·s, 1 bar across the
-//! lattice) on face-injected lattices (medians) and fits the exponent of time against N = L²:
+//! lattice) on face-injected lattices (medians) and fits the exponent of time against N = L²;
+//! also the repeated solve on a kept [`SinglePhaseFlowSolver`] (assembly, numeric
+//! factorisation and solve; ordering, symbolic factorisation and buffers made once):
 //!
 //! ```text
 //! cargo run --release -p pore-network --example flow_scaling -- [REPEATS] [L ...]
@@ -8,7 +10,7 @@
 //! Defaults: 5 repeats, L = 100 200 400 800. One repeat at one size is the input for
 //! `valgrind --tool=callgrind`.
 
-use pore_network::{Injection, SquareLattice, single_phase_flow};
+use pore_network::{Injection, SinglePhaseFlowSolver, SquareLattice, single_phase_flow};
 use seep_core::verification::{loglog_slope, median_seconds};
 use std::process::ExitCode;
 
@@ -24,7 +26,7 @@ fn run(args: &[String]) -> Result<String, String> {
     if sizes.is_empty() {
         sizes = vec![100, 200, 400, 800];
     }
-    let mut out = String::from("L,pores,flow_rate,median_ms\n");
+    let mut out = String::from("L,pores,flow_rate,median_ms,reused_solver_median_ms\n");
     let mut points = Vec::new();
     for &size in &sizes {
         let net = SquareLattice::report(size, 0.5, Injection::Face)
@@ -34,7 +36,16 @@ fn run(args: &[String]) -> Result<String, String> {
         let seconds = median_seconds(repeats, || {
             rate = single_phase_flow(&net, 1e-3, 1e5, 0.0).map(|f| f.flow_rate).unwrap_or(0.0);
         });
-        out.push_str(&format!("{size},{},{rate:e},{:.3}\n", net.pore_count(), 1e3 * seconds));
+        let mut solver = SinglePhaseFlowSolver::new(&net).map_err(|e| e.to_string())?;
+        let reused = median_seconds(repeats, || {
+            rate = solver.solve(1e-3, 1e5, 0.0).map(|f| f.flow_rate).unwrap_or(0.0);
+        });
+        out.push_str(&format!(
+            "{size},{},{rate:e},{:.3},{:.3}\n",
+            net.pore_count(),
+            1e3 * seconds,
+            1e3 * reused
+        ));
         points.push([net.pore_count() as f64, seconds]);
     }
     if let Some(exponent) = loglog_slope(&points) {

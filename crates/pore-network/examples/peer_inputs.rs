@@ -1,6 +1,7 @@
 //! Writes the inputs of the OpenPNM comparison (`benches/openpnm_compare.py`) and seep's side of
 //! it: a face-injected lattice as a network file, seep's wall times for a full invasion with
-//! trapping and a single-phase flow solve, and seep's pore pressures.
+//! trapping and a single-phase flow solve (one-shot, and repeated on a kept
+//! `SinglePhaseFlowSolver`), and seep's pore pressures.
 //!
 //! ```text
 //! cargo run --release -p pore-network --example peer_inputs -- L DIR
@@ -8,8 +9,8 @@
 //! ```
 
 use pore_network::{
-    Injection, InvasionOptions, SquareLattice, StopAt, invade, single_phase_flow, write_atomically,
-    write_network,
+    Injection, InvasionOptions, SinglePhaseFlowSolver, SquareLattice, StopAt, invade,
+    single_phase_flow, write_atomically, write_network,
 };
 use seep_core::verification::median_seconds;
 use std::process::ExitCode;
@@ -30,13 +31,17 @@ fn run(args: &[String]) -> Result<String, String> {
     let flow_seconds = median_seconds(5, || {
         pressure = single_phase_flow(&net, 1e-3, 1e5, 0.0).map(|f| f.pressure).unwrap_or_default();
     });
+    let mut solver = SinglePhaseFlowSolver::new(&net).map_err(|e| e.to_string())?;
+    let reused_seconds = median_seconds(5, || {
+        let _ = solver.solve(1e-3, 1e5, 0.0);
+    });
     let json = format!(
-        "{{\"size\": {size}, \"ip_seconds\": {ip_seconds:?}, \"ip_invaded\": {invaded}, \"flow_seconds\": {flow_seconds:?}, \"pressure\": [{}]}}",
+        "{{\"size\": {size}, \"ip_seconds\": {ip_seconds:?}, \"ip_invaded\": {invaded}, \"flow_seconds\": {flow_seconds:?}, \"flow_reused_seconds\": {reused_seconds:?}, \"pressure\": [{}]}}",
         pressure.iter().map(|p| format!("{p:?}")).collect::<Vec<_>>().join(",")
     );
     write_atomically(dir.join("seep.json"), json.as_bytes()).map_err(|e| e.to_string())?;
     Ok(format!(
-        "L = {size}: IP with trapping {ip_seconds:.4} s ({invaded} pores), single-phase flow {flow_seconds:.4} s"
+        "L = {size}: IP with trapping {ip_seconds:.4} s ({invaded} pores), single-phase flow {flow_seconds:.4} s (kept solver {reused_seconds:.4} s)"
     ))
 }
 

@@ -282,23 +282,32 @@ impl WaterNeighbours {
     }
 }
 
+/// One step of the sequence, compact (8 bytes): the pore invaded and the rank of its throat.
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    /// The pore invaded.
+    pore: u32,
+    /// The rank of the throat it was invaded through.
+    rank: u32,
+}
+
 /// The non-trapping invasion sequence until the stop rule holds or the front empties, the
 /// final gas state (a byte per pore, [`GAS`] set for gas) and, when `log`, each step's water
-/// neighbours. `throat_of_rank` maps a rank to its throat.
+/// neighbours.
 ///
 /// The front queue holds exactly the throats with one gas and one water pore: invading a pore
 /// queues its throats to water and unqueues its throats to gas, so every pop invades. A throat
 /// is queued once, from its first gas pore, so the water pore it leads to is noted then, in a
 /// rank-indexed table of 4 bytes a throat: a pop reads that small table (cache-resident on
-/// mid-sized networks) and then the pore's run of `adjacency`, nothing else.
+/// mid-sized networks) and then the pore's run of `adjacency`, nothing else. Steps are logged
+/// as 8-byte records (pore, rank); the result's 32-byte steps are made once, for the kept ones.
 #[inline(never)]
 fn sequence(
     network: &Network,
-    throat_of_rank: &[u32],
     adjacency: &RankedAdjacency,
     stop: StopAt,
     log: bool,
-) -> (Vec<InvasionStep>, Vec<u8>, WaterNeighbours) {
+) -> (Vec<Step>, Vec<u8>, WaterNeighbours) {
     let n = network.pore_count();
     let mut state = vec![0u8; n];
     let mut water = WaterNeighbours::default();
@@ -341,14 +350,7 @@ fn sequence(
             volume += network.volume(pore);
         }
         state[pore] = GAS;
-        steps.push(InvasionStep {
-            step: steps.len() + 1,
-            pore,
-            // The rank for now; turned into the throat below, off the critical path.
-            throat: k,
-            // Written with the result (`invade`), for the steps that are kept.
-            entry_pressure: f64::NAN,
-        });
+        steps.push(Step { pore: pore as u32, rank: k as u32 });
         if breakthrough && network.is_outlet(pore) {
             if log {
                 water.pores.extend(
@@ -372,9 +374,6 @@ fn sequence(
         if log {
             water.end.push(water.pores.len() as u32);
         }
-    }
-    for s in &mut steps {
-        s.throat = throat_of_rank[s.throat] as usize;
     }
     (steps, state, water)
 }
@@ -448,7 +447,7 @@ fn trapped_clusters(sets: &mut UnionFind, state: &[u8]) -> Vec<Vec<usize>> {
 #[inline(never)]
 fn trapped_steps(
     network: &Network,
-    steps: &[InvasionStep],
+    steps: &[Step],
     water: &WaterNeighbours,
     state: &mut [u8],
 ) -> (Vec<bool>, UnionFind) {
@@ -461,7 +460,7 @@ fn trapped_steps(
     }
     let mut trapped = vec![false; steps.len()];
     for (k, s) in steps.iter().enumerate().rev() {
-        let pore = s.pore;
+        let pore = s.pore as usize;
         let neighbours = water.of(k);
         let mut root = pore;
         for &q in neighbours {
@@ -480,7 +479,7 @@ fn trapped_steps(
     }
     for (s, &t) in steps.iter().zip(&trapped) {
         if !t {
-            state[s.pore] = GAS;
+            state[s.pore as usize] = GAS;
         }
     }
     (trapped, final_sets)
@@ -506,22 +505,28 @@ pub fn invade(network: &Network, options: InvasionOptions) -> Result<Invasion, E
         (_, stop) => stop,
     };
     let (throat_of_rank, adjacency) = ranks(network);
-    let (mut steps, mut state, water) =
-        sequence(network, &throat_of_rank, &adjacency, first_stop, options.trapping);
-    drop((throat_of_rank, adjacency));
+    let (sequence, mut state, water) = sequence(network, &adjacency, first_stop, options.trapping);
+    drop(adjacency);
     let mut final_sets = None;
+    let mut trapped = Vec::new();
     if options.trapping {
-        let (trapped, sets) = trapped_steps(network, &steps, &water, &mut state);
-        final_sets = Some(sets);
-        let mut kept = 0;
-        for k in 0..steps.len() {
-            if !trapped[k] {
-                steps[kept] = InvasionStep { step: kept + 1, ..steps[k] };
-                kept += 1;
-            }
-        }
-        steps.truncate(kept);
+        let (t, sets) = trapped_steps(network, &sequence, &water, &mut state);
+        (trapped, final_sets) = (t, Some(sets));
     }
+    drop(water);
+    // The kept steps, numbered, with their throats (entry pressures are written below).
+    let mut steps = Vec::with_capacity(sequence.len() - trapped.iter().filter(|&&t| t).count());
+    for (k, s) in sequence.iter().enumerate() {
+        if !trapped.get(k).copied().unwrap_or(false) {
+            steps.push(InvasionStep {
+                step: steps.len() + 1,
+                pore: s.pore as usize,
+                throat: throat_of_rank[s.rank as usize] as usize,
+                entry_pressure: f64::NAN,
+            });
+        }
+    }
+    drop((sequence, throat_of_rank));
     let total: f64 = network.data().pore_volume.iter().sum();
     let inlet_volume: f64 = network.data().inlet.iter().map(|&p| network.volume(p)).sum();
     if let StopAt::Saturation(target) = options.stop {

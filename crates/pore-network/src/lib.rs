@@ -61,7 +61,7 @@ pub use network_file::{
 };
 pub use pattern_regime::{CF_TRAPPING_SHARE, PatternFeatures, Regime, classify, pattern_features};
 pub use phase_diagram::{PhasePoint, PhaseResult, phase_grid, run_phase_diagram, run_phase_point};
-pub use single_phase_flow::{SinglePhaseFlow, single_phase_flow};
+pub use single_phase_flow::{SinglePhaseFlow, SinglePhaseFlowSolver, single_phase_flow};
 pub use square_lattice::{Injection, SquareLattice};
 pub use verify_cases::verification_cases;
 pub use viscous_drainage::{

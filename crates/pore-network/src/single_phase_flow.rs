@@ -2,11 +2,18 @@
 //! g = π r⁴ / (8 μ ℓ) (Poiseuille, = A k/(μ ℓ) with A = πr², k = r²/8), pressures fixed on the
 //! inlet and outlet sets, solved for the free pores only with faer's sparse Cholesky in a
 //! geometric nested-dissection order (`nested_dissection.rs`, in place of faer's default
-//! approximate minimum degree); gives the network's flow rate and permeability.
+//! approximate minimum degree); gives the network's flow rate and permeability. A kept
+//! [`SinglePhaseFlowSolver`] solves the same network again without redoing the ordering, the
+//! symbolic factorisation or the buffers.
 
 use crate::nested_dissection::{Graph, nested_dissection};
 use crate::union_find::UnionFind;
 use crate::{Error, Network};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::cholesky::{
+    SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use seep_core::{Allowed, require};
 
 /// The solution of [`single_phase_flow`].
@@ -38,124 +45,328 @@ impl SinglePhaseFlow {
     }
 }
 
-/// Solves Σ_j g_ij (p_i − p_j) = Σ_{fixed j} g_ij p_j for the unknown pores `pores` (`index`
-/// maps a pore to its unknown, `u32::MAX` for the others; `boundary(j)` is the pressure of a
-/// fixed pore) by faer's sparse Cholesky in a nested-dissection order.
-fn solve_unknowns(
-    network: &Network,
-    g: &[f64],
-    pores: &[usize],
-    index: &[u32],
-    boundary: impl Fn(usize) -> Option<f64>,
-) -> Result<Vec<f64>, Error> {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::sparse::linalg::cholesky::{SymmetricOrdering, factorize_symbolic_cholesky};
-    use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-    let fail = |e: String| Error::LinearSolve { step: 0, reason: e };
-    let m = pores.len();
-    // The graph of the unknowns and its elimination order.
-    let (mut x, mut y) = (Vec::with_capacity(m), Vec::with_capacity(m));
-    let mut start = Vec::with_capacity(m + 1);
-    let mut neighbours = Vec::with_capacity(2 * network.throat_count());
-    start.push(0);
-    for &i in pores {
-        x.push(network.data().pore_x[i]);
-        y.push(network.data().pore_y[i]);
-        for &(_, j) in network.adjacency(i) {
-            if index[j as usize] != u32::MAX {
-                neighbours.push(index[j as usize]);
-            }
-        }
-        start.push(neighbours.len());
-    }
-    let order = nested_dissection(&Graph { x: &x, y: &y, start: &start, neighbours: &neighbours });
-    let mut position = vec![0u32; m];
-    for (k, &c) in order.iter().enumerate() {
-        position[c as usize] = k as u32;
-    }
-    // The matrix in the elimination order, upper triangle in CSC (rows sorted, parallel throats
-    // merged), so faer's symbolic step reads it as given (`SymmetricOrdering::Identity`: the
-    // upper triangle is its working form, no permuted copy), and the right-hand side in the
-    // same order.
-    let mut col_ptr = Vec::with_capacity(m + 1);
-    let mut row_idx = Vec::with_capacity(m + neighbours.len() / 2);
-    let mut values = Vec::with_capacity(m + neighbours.len() / 2);
-    let mut b = vec![0.0; m];
-    let mut column: Vec<(usize, f64)> = Vec::new();
-    col_ptr.push(0);
-    for (k, &c) in order.iter().enumerate() {
-        let i = pores[c as usize];
-        column.clear();
-        let mut diagonal = 0.0;
-        for &(t, j) in network.adjacency(i) {
-            let (gt, j) = (g[t as usize], j as usize);
-            diagonal += gt;
-            if index[j] != u32::MAX {
-                let r = position[index[j] as usize] as usize;
-                if r < k {
-                    column.push((r, -gt));
-                }
-            } else if let Some(p) = boundary(j) {
-                b[k] += gt * p;
-            }
-        }
-        column.push((k, diagonal));
-        column.sort_unstable_by_key(|e| e.0);
-        for (e, &(r, v)) in column.iter().enumerate() {
-            match values.last_mut() {
-                Some(last) if e > 0 && column[e - 1].0 == r => *last += v,
-                _ => {
-                    row_idx.push(r);
-                    values.push(v);
-                }
-            }
-        }
-        col_ptr.push(row_idx.len());
-    }
-    let pattern = SymbolicSparseColMatRef::new_checked(m, m, &col_ptr, None, &row_idx);
-    let symbolic = factorize_symbolic_cholesky(
-        pattern,
-        faer::Side::Upper,
-        SymmetricOrdering::Identity,
-        Default::default(),
-    )
-    .map_err(|e| fail(format!("{e:?}")))?;
-    // Single-threaded: on the shared 2-core machine the rayon-parallel factorisation ran slower
-    // (L = 400), and `Par::rayon(0)` gives different bits on 1 and 2 threads.
-    let par = faer::Par::Seq;
-    let mut factor = vec![0.0; symbolic.len_val()];
-    let mut work = MemBuffer::try_new(
-        symbolic
-            .factorize_numeric_llt_scratch::<f64>(par, Default::default())
-            .or(symbolic.solve_in_place_scratch::<f64>(1, par)),
-    )
-    .map_err(|e| fail(format!("{e:?}")))?;
-    let llt = symbolic
-        .factorize_numeric_llt::<f64>(
-            &mut factor,
-            SparseColMatRef::new(pattern, &values),
-            faer::Side::Upper,
-            Default::default(),
-            par,
-            MemStack::new(&mut work),
-            Default::default(),
-        )
-        .map_err(|e| fail(format!("{e:?}")))?;
-    llt.solve_in_place_with_conj(
-        faer::Conj::No,
-        faer::MatMut::from_column_major_slice_mut(&mut b, m, 1),
-        par,
-        MemStack::new(&mut work),
-    );
-    let mut x = vec![0.0; m];
-    for (&c, &v) in order.iter().zip(&b) {
-        x[c as usize] = v;
-    }
-    Ok(x)
+/// A reusable single-phase flow solver for one network: what depends only on the network's
+/// graph and fixed sets — the free pores, their nested-dissection elimination order, the
+/// matrix pattern and its symbolic Cholesky factorisation, and the factor and scratch buffers —
+/// is made once by [`SinglePhaseFlowSolver::new`]; each [`SinglePhaseFlowSolver::solve`] then
+/// assembles the values, factorises numerically and solves. [`single_phase_flow`] does the same
+/// arithmetic once (its solver is built with the solve's own assembly), so a kept solver gives
+/// its bits.
+///
+/// ```
+/// use pore_network::{Injection, SinglePhaseFlowSolver, SquareLattice, single_phase_flow};
+/// let net = SquareLattice::report(20, 0.5, Injection::Face).build(1)?;
+/// let mut solver = SinglePhaseFlowSolver::new(&net)?;
+/// for mu in [1e-3, 2e-3] {
+///     let flow = solver.solve(mu, 1e5, 0.0)?;
+///     assert_eq!(flow, single_phase_flow(&net, mu, 1e5, 0.0)?);
+/// }
+/// # Ok::<(), pore_network::Error>(())
+/// ```
+pub struct SinglePhaseFlowSolver<'a> {
+    /// The network.
+    network: &'a Network,
+    /// Per pore: no path joins it to a fixed pore (its pressure is NaN).
+    floating: Vec<bool>,
+    /// The unknown (free, not floating) pores.
+    pores: Vec<usize>,
+    /// Per pore: its unknown, `u32::MAX` for the others.
+    index: Vec<u32>,
+    /// `order[k]`: the unknown eliminated k-th.
+    order: Vec<u32>,
+    /// Per unknown: its place in `order`.
+    position: Vec<u32>,
+    /// Column offsets of the upper triangle in the elimination order (CSC).
+    col_ptr: Vec<usize>,
+    /// Row indices of the upper triangle (sorted within each column, parallel throats merged).
+    row_idx: Vec<usize>,
+    /// Values of the upper triangle, per solve.
+    values: Vec<f64>,
+    /// The symbolic factorisation (`None` without unknowns).
+    symbolic: Option<SymbolicCholesky<usize>>,
+    /// The numeric factor's values.
+    factor: Vec<f64>,
+    /// Scratch for the numeric factorisation and the solve.
+    work: MemBuffer,
 }
 
+impl std::fmt::Debug for SinglePhaseFlowSolver<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SinglePhaseFlowSolver")
+            .field("unknowns", &self.pores.len())
+            .field("factor_entries", &self.factor.len())
+            .finish()
+    }
+}
+
+/// faer's error as this crate's.
+fn solve_error(e: impl std::fmt::Debug) -> Error {
+    Error::LinearSolve { step: 0, reason: format!("{e:?}") }
+}
+
+/// The Poiseuille conductance g = A k/(μ ℓ) = π r⁴/(8 μ ℓ) of every throat (A = πr², k = r²/8,
+/// L676) [m³/(Pa·s)].
+fn conductances(network: &Network, viscosity: f64) -> Vec<f64> {
+    (0..network.throat_count())
+        .map(|t| network.area(t) * network.permeability(t) / (viscosity * network.length(t)))
+        .collect()
+}
+
+impl<'a> SinglePhaseFlowSolver<'a> {
+    /// The free pores, their elimination order, the pattern and its symbolic factorisation for
+    /// `network` (which needs an outlet set disjoint from the inlet set).
+    pub fn new(network: &'a Network) -> Result<Self, Error> {
+        // The pattern, from an assembly with unit conductances (only the pattern is kept).
+        let unit = vec![1.0; network.throat_count()];
+        Self::build(network, &unit, |_| 0.0, &mut Vec::new())
+    }
+
+    /// [`SinglePhaseFlowSolver::new`], its assembly done with conductances `g` and fixed
+    /// pressures `boundary`, whose right-hand side is left in `b` (so a one-shot solve
+    /// assembles once).
+    fn build(
+        network: &'a Network,
+        g: &[f64],
+        boundary: impl Fn(usize) -> f64,
+        b: &mut Vec<f64>,
+    ) -> Result<Self, Error> {
+        if network.data().outlet.is_empty() {
+            return Err(Error::field("outlet", "single-phase flow needs an outlet set"));
+        }
+        if let Some(&p) = network.data().inlet.iter().find(|&&p| network.is_outlet(p)) {
+            return Err(Error::field(
+                "outlet",
+                format!("pore {p} is in both the inlet and the outlet set"),
+            ));
+        }
+        let n = network.pore_count();
+        let fixed = |i: usize| network.is_inlet(i) || network.is_outlet(i);
+        let mut uf = UnionFind::new(n, fixed);
+        for t in 0..network.throat_count() {
+            let (a, b) = network.throat_pores(t);
+            uf.union(a, b);
+        }
+        let floating: Vec<bool> = (0..n).map(|i| !uf.touches_outlet(i)).collect();
+        let mut index = vec![u32::MAX; n];
+        let mut pores = Vec::new();
+        for i in (0..n).filter(|&i| !fixed(i) && !floating[i]) {
+            index[i] = pores.len() as u32;
+            pores.push(i);
+        }
+        let m = pores.len();
+        // The graph of the unknowns and its elimination order.
+        let (mut x, mut y) = (Vec::with_capacity(m), Vec::with_capacity(m));
+        let mut start = Vec::with_capacity(m + 1);
+        let mut neighbours = Vec::with_capacity(2 * network.throat_count());
+        start.push(0);
+        for &i in &pores {
+            x.push(network.data().pore_x[i]);
+            y.push(network.data().pore_y[i]);
+            for &(_, j) in network.adjacency(i) {
+                if index[j as usize] != u32::MAX {
+                    neighbours.push(index[j as usize]);
+                }
+            }
+            start.push(neighbours.len());
+        }
+        let order =
+            nested_dissection(&Graph { x: &x, y: &y, start: &start, neighbours: &neighbours });
+        drop((x, y, start, neighbours));
+        let mut position = vec![0u32; m];
+        for (k, &c) in order.iter().enumerate() {
+            position[c as usize] = k as u32;
+        }
+        let mut solver = SinglePhaseFlowSolver {
+            network,
+            floating,
+            pores,
+            index,
+            order,
+            position,
+            col_ptr: Vec::with_capacity(m + 1),
+            row_idx: Vec::new(),
+            values: Vec::new(),
+            symbolic: None,
+            factor: Vec::new(),
+            work: MemBuffer::new(StackReq::EMPTY),
+        };
+        if m == 0 {
+            return Ok(solver);
+        }
+        solver.assemble(g, boundary, b, true);
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(m, m, &solver.col_ptr, None, &solver.row_idx);
+        // faer's symbolic step reads the upper triangle as given (`SymmetricOrdering::Identity`:
+        // the upper triangle is its working form, no permuted copy).
+        let symbolic = factorize_symbolic_cholesky(
+            pattern,
+            faer::Side::Upper,
+            SymmetricOrdering::Identity,
+            Default::default(),
+        )
+        .map_err(solve_error)?;
+        solver.work = MemBuffer::try_new(
+            symbolic
+                .factorize_numeric_llt_scratch::<f64>(PAR, Default::default())
+                .or(symbolic.solve_in_place_scratch::<f64>(1, PAR)),
+        )
+        .map_err(solve_error)?;
+        solver.factor = vec![0.0; symbolic.len_val()];
+        solver.symbolic = Some(symbolic);
+        Ok(solver)
+    }
+
+    /// Assembles the values of the upper triangle in the elimination order for conductances
+    /// `g` (and, when `pattern`, its row indices and column offsets), and the right-hand side
+    /// Σ_{fixed j} g_ij p_j with `boundary(j)` the pressure of fixed pore j, into `b`.
+    fn assemble(
+        &mut self,
+        g: &[f64],
+        boundary: impl Fn(usize) -> f64,
+        b: &mut Vec<f64>,
+        pattern: bool,
+    ) {
+        let network = self.network;
+        let m = self.pores.len();
+        b.clear();
+        b.resize(m, 0.0);
+        self.values.clear();
+        if pattern {
+            self.col_ptr.clear();
+            self.row_idx.clear();
+            self.col_ptr.push(0);
+        }
+        let mut column: Vec<(usize, f64)> = Vec::new();
+        for (k, &c) in self.order.iter().enumerate() {
+            let i = self.pores[c as usize];
+            column.clear();
+            let mut diagonal = 0.0;
+            for &(t, j) in network.adjacency(i) {
+                let (gt, j) = (g[t as usize], j as usize);
+                diagonal += gt;
+                if self.index[j] != u32::MAX {
+                    let r = self.position[self.index[j] as usize] as usize;
+                    if r < k {
+                        column.push((r, -gt));
+                    }
+                } else if !self.floating[j] {
+                    b[k] += gt * boundary(j);
+                }
+            }
+            column.push((k, diagonal));
+            column.sort_unstable_by_key(|e| e.0);
+            for (e, &(r, v)) in column.iter().enumerate() {
+                match self.values.last_mut() {
+                    Some(last) if e > 0 && column[e - 1].0 == r => *last += v,
+                    _ => {
+                        if pattern {
+                            self.row_idx.push(r);
+                        }
+                        self.values.push(v);
+                    }
+                }
+            }
+            if pattern {
+                self.col_ptr.push(self.row_idx.len());
+            }
+        }
+    }
+
+    /// Solves Σ_j g_ij (p_j − p_i) = 0 in every free pore, p = `inlet_pressure` on the inlet
+    /// set and `outlet_pressure` on the outlet set, g = π r⁴ / (8 μ ℓ).
+    pub fn solve(
+        &mut self,
+        viscosity: f64,
+        inlet_pressure: f64,
+        outlet_pressure: f64,
+    ) -> Result<SinglePhaseFlow, Error> {
+        let mu = require("viscosity", viscosity, "Pa·s", Allowed::POSITIVE)?;
+        let p_in = require("inlet_pressure", inlet_pressure, "Pa", Allowed::FINITE)?;
+        let p_out = require("outlet_pressure", outlet_pressure, "Pa", Allowed::FINITE)?;
+        let network = self.network;
+        let g = conductances(network, mu);
+        let mut b = Vec::new();
+        self.assemble(&g, |i| if network.is_inlet(i) { p_in } else { p_out }, &mut b, false);
+        self.finish(&g, b, p_in, p_out)
+    }
+
+    /// The numeric factorisation and solve of the assembled system (right-hand side `b`), the
+    /// pore pressures and the flows through the fixed faces.
+    fn finish(
+        &mut self,
+        g: &[f64],
+        mut b: Vec<f64>,
+        p_in: f64,
+        p_out: f64,
+    ) -> Result<SinglePhaseFlow, Error> {
+        let network = self.network;
+        let n = network.pore_count();
+        let mut pressure: Vec<f64> = (0..n)
+            .map(|i| {
+                if network.is_inlet(i) {
+                    p_in
+                } else if network.is_outlet(i) {
+                    p_out
+                } else if self.floating[i] {
+                    f64::NAN
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        if let Some(symbolic) = &self.symbolic {
+            let m = self.pores.len();
+            let pattern =
+                SymbolicSparseColMatRef::new_checked(m, m, &self.col_ptr, None, &self.row_idx);
+            let llt = symbolic
+                .factorize_numeric_llt::<f64>(
+                    &mut self.factor,
+                    SparseColMatRef::new(pattern, &self.values),
+                    faer::Side::Upper,
+                    Default::default(),
+                    PAR,
+                    MemStack::new(&mut self.work),
+                    Default::default(),
+                )
+                .map_err(solve_error)?;
+            llt.solve_in_place_with_conj(
+                faer::Conj::No,
+                faer::MatMut::from_column_major_slice_mut(&mut b, m, 1),
+                PAR,
+                MemStack::new(&mut self.work),
+            );
+            for (&c, &v) in self.order.iter().zip(&b) {
+                pressure[self.pores[c as usize]] = v;
+            }
+        }
+        let (mut inflow, mut outflow) = (0.0, 0.0);
+        for (t, &gt) in g.iter().enumerate() {
+            let (a, b) = network.throat_pores(t);
+            for (here, there) in [(a, b), (b, a)] {
+                if network.is_inlet(here) && !network.is_inlet(there) {
+                    inflow += gt * (pressure[here] - pressure[there]);
+                }
+                if network.is_outlet(here) && !network.is_outlet(there) {
+                    outflow += gt * (pressure[there] - pressure[here]);
+                }
+            }
+        }
+        Ok(SinglePhaseFlow {
+            pressure,
+            flow_rate: inflow,
+            relative_imbalance: (inflow - outflow).abs() / inflow.abs().max(f64::MIN_POSITIVE),
+        })
+    }
+}
+
+/// Single-threaded: on the shared 2-core machine the rayon-parallel factorisation ran slower
+/// (L = 400), and `Par::rayon(0)` gives different bits on 1 and 2 threads.
+const PAR: faer::Par = faer::Par::Seq;
+
 /// Solves Σ_j g_ij (p_j − p_i) = 0 in every free pore, p = `inlet_pressure` on the inlet set
-/// and `outlet_pressure` on the outlet set.
+/// and `outlet_pressure` on the outlet set: a [`SinglePhaseFlowSolver`] built with this
+/// assembly and solved once (keep a solver to solve the same network again without its
+/// ordering and symbolic factorisation).
 ///
 /// ```
 /// use pore_network::{Injection, SquareLattice, single_phase_flow};
@@ -173,62 +384,11 @@ pub fn single_phase_flow(
     let mu = require("viscosity", viscosity, "Pa·s", Allowed::POSITIVE)?;
     let p_in = require("inlet_pressure", inlet_pressure, "Pa", Allowed::FINITE)?;
     let p_out = require("outlet_pressure", outlet_pressure, "Pa", Allowed::FINITE)?;
-    if network.data().outlet.is_empty() {
-        return Err(Error::field("outlet", "single-phase flow needs an outlet set"));
-    }
-    if let Some(&p) = network.data().inlet.iter().find(|&&p| network.is_outlet(p)) {
-        return Err(Error::field(
-            "outlet",
-            format!("pore {p} is in both the inlet and the outlet set"),
-        ));
-    }
-    let n = network.pore_count();
-    let g: Vec<f64> = (0..network.throat_count())
-        .map(|t| network.area(t) * network.permeability(t) / (mu * network.length(t)))
-        .collect();
-    let fixed = |i: usize| network.is_inlet(i) || network.is_outlet(i);
+    let g = conductances(network, mu);
+    let mut b = Vec::new();
     let boundary = |i: usize| if network.is_inlet(i) { p_in } else { p_out };
-    let mut uf = UnionFind::new(n, fixed);
-    for t in 0..network.throat_count() {
-        let (a, b) = network.throat_pores(t);
-        uf.union(a, b);
-    }
-    let floating: Vec<bool> = (0..n).map(|i| !uf.touches_outlet(i)).collect();
-    let unknown = |i: usize| !fixed(i) && !floating[i];
-    let mut index = vec![u32::MAX; n];
-    let mut pores = Vec::new();
-    for i in (0..n).filter(|&i| unknown(i)) {
-        index[i] = pores.len() as u32;
-        pores.push(i);
-    }
-    let mut rhs = vec![0.0; n];
-    for i in (0..n).filter(|&i| fixed(i)) {
-        rhs[i] = boundary(i);
-    }
-    if !pores.is_empty() {
-        let p = solve_unknowns(network, &g, &pores, &index, |j| fixed(j).then(|| boundary(j)))?;
-        for (&i, &v) in pores.iter().zip(&p) {
-            rhs[i] = v;
-        }
-    }
-    let pressure: Vec<f64> = (0..n).map(|i| if floating[i] { f64::NAN } else { rhs[i] }).collect();
-    let (mut inflow, mut outflow) = (0.0, 0.0);
-    for (t, &gt) in g.iter().enumerate() {
-        let (a, b) = network.throat_pores(t);
-        for (here, there) in [(a, b), (b, a)] {
-            if network.is_inlet(here) && !network.is_inlet(there) {
-                inflow += gt * (pressure[here] - pressure[there]);
-            }
-            if network.is_outlet(here) && !network.is_outlet(there) {
-                outflow += gt * (pressure[there] - pressure[here]);
-            }
-        }
-    }
-    Ok(SinglePhaseFlow {
-        pressure,
-        flow_rate: inflow,
-        relative_imbalance: (inflow - outflow).abs() / inflow.abs().max(f64::MIN_POSITIVE),
-    })
+    let mut solver = SinglePhaseFlowSolver::build(network, &g, boundary, &mut b)?;
+    solver.finish(&g, b, p_in, p_out)
 }
 
 #[cfg(test)]
@@ -283,6 +443,53 @@ mod tests {
         direct.solve(0, &diagonal, coupling, &mut rhs).unwrap();
         let worst = flow.pressure.iter().zip(&rhs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(worst < 1e-12 * 2e5, "L = {size}: {worst}");
+    }
+
+    /// A kept solver gives the one-shot solve's bits, solve after solve with other
+    /// viscosities and pressures (its buffers are reused), also with a floating pore.
+    #[test]
+    fn a_reused_solver_repeats_the_one_shot_bits() {
+        let net = crate::SquareLattice::report(30, 0.6, crate::Injection::Face).build(5).unwrap();
+        let mut d = net.data().clone();
+        // Two pores joined only to each other, off the lattice: floating (NaN).
+        d.pore_x.extend([100.0, 101.0]);
+        d.pore_y.extend([100.0, 100.0]);
+        d.pore_volume.extend([1e-18, 1e-18]);
+        d.throat_pore1.push(900);
+        d.throat_pore2.push(901);
+        d.throat_aperture.push(1e-7);
+        d.throat_length.push(1e-6);
+        let net = Network::new(d).unwrap();
+        let mut solver = SinglePhaseFlowSolver::new(&net).unwrap();
+        for (mu, p_in, p_out) in [(1e-3, 2e5, 1e5), (3e-3, 1e5, 0.0), (1e-3, 2e5, 1e5)] {
+            let kept = solver.solve(mu, p_in, p_out).unwrap();
+            let fresh = single_phase_flow(&net, mu, p_in, p_out).unwrap();
+            assert!(kept.pressure[900].is_nan() && kept.pressure[901].is_nan());
+            let bits =
+                |f: &SinglePhaseFlow| f.pressure.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&kept), bits(&fresh));
+            assert_eq!(kept.flow_rate.to_bits(), fresh.flow_rate.to_bits());
+        }
+        assert!(solver.solve(-1.0, 1.0, 0.0).is_err());
+        assert!(solver.solve(1e-3, f64::NAN, 0.0).is_err());
+        assert!(format!("{solver:?}").contains("unknowns"));
+    }
+
+    /// Fixed sets that leave nothing to solve, or no outlet, or an inlet pore in the outlet set.
+    #[test]
+    fn solver_set_errors_and_no_unknowns() {
+        let mut d = crate::SquareLattice::report(2, 0.5, crate::Injection::Face)
+            .build(1)
+            .unwrap()
+            .data()
+            .clone();
+        let all_fixed = Network::new(d.clone()).unwrap();
+        let flow = SinglePhaseFlowSolver::new(&all_fixed).unwrap().solve(1e-3, 1.0, 0.0).unwrap();
+        assert!(flow.pressure.iter().all(|p| *p == 0.0 || *p == 1.0) && flow.flow_rate > 0.0);
+        d.outlet.push(d.inlet[0]);
+        assert!(SinglePhaseFlowSolver::new(&Network::new(d.clone()).unwrap()).is_err());
+        d.outlet.clear();
+        assert!(SinglePhaseFlowSolver::new(&Network::new(d).unwrap()).is_err());
     }
 
     /// A lattice with equal apertures: pressure linear across it, Q = rows · g · Δp/(L − 1).
