@@ -244,14 +244,16 @@ pub(crate) fn speed_accuracy(mode: Mode) -> Result<Outcome, String> {
     }))
 }
 
-/// V8: the CF → VF switch along Ca* for each disorder with a VF window (L/χ(λ) ≥ 100).
+/// V8: the CF → VF switch along Ca* for each disorder with a VF window (L/χ(λ) ≥ 100). Full
+/// mode is the 6 × 6 grid at L = 200 (one seed per point); quick, L = 41 with 3 seeds.
 pub(crate) fn phase_transition(mode: Mode) -> Result<Outcome, String> {
-    let (size, disorders, ca_stars): (usize, &[f64], &[f64]) = match mode {
-        Mode::Quick => (41, &[0.1, 0.3], &[0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0]),
-        Mode::Full => (81, &[0.1, 0.3, 0.6], &[0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0]),
+    let (size, disorders, ca_stars, seeds): (usize, &[f64], &[f64], usize) = match mode {
+        Mode::Quick => (41, &[0.1, 0.3], &[0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0], 3),
+        Mode::Full => (200, &[0.1, 0.2, 0.3, 0.45, 0.6, 0.8], &[0.1, 0.3, 1.0, 3.0, 10.0, 30.0], 1),
     };
-    let seeds = 3;
-    let points = phase_grid(ca_stars, disorders, seeds, 100);
+    // Full mode: the `phase_diagram` example's seeds (base 1000), so that it reproduces the case.
+    let base_seed = if mode == Mode::Quick { 100 } else { 1000 };
+    let points = phase_grid(ca_stars, disorders, seeds, base_seed);
     let start = Instant::now();
     let results = run_phase_diagram(size, &points, 0, 1).map_err(text)?;
     let seconds = start.elapsed().as_secs_f64();
