@@ -12,6 +12,37 @@ import numpy as np
 import openpnm as op
 
 
+def order_of(step):
+    """The invaded non-inlet pores sorted by their step (inlet pores have step 0)."""
+    step = np.asarray(step, dtype=float)
+    invaded = np.flatnonzero(np.isfinite(step) & (step > 0))
+    return invaded[np.argsort(step[invaded], kind="stable")]
+
+
+def compare_orders(pn, water, inlet, outlet, seep):
+    """OpenPNM's invasion order against seep's, without trapping (its run) and with it (its
+    apply_trapping, which marks trapped pores inf and keeps the others' sequence numbers)."""
+    ip = op.algorithms.InvasionPercolation(network=pn, phase=water)
+    ip.settings.entry_pressure = "throat.entry_pressure"
+    ip.set_inlet_BC(pores=inlet)
+    ip.run()
+    free = np.array(ip["pore.invasion_sequence"], dtype=float)
+    ip.set_outlet_BC(pores=outlet)
+    ip.apply_trapping()
+    held = np.array(ip["pore.invasion_sequence"], dtype=float)
+    for name, theirs, ours in [
+        ("without trapping", free, seep["pore_step_without_trapping"]),
+        ("with trapping", held, seep["pore_step_with_trapping"]),
+    ]:
+        ours = np.where(np.asarray(ours) < 0, np.inf, ours)
+        a, b = order_of(theirs), order_of(ours)
+        same = np.count_nonzero(a[: min(len(a), len(b))] == b[: min(len(a), len(b))])
+        water_a, water_b = ~np.isfinite(theirs), ~np.isfinite(ours)
+        print(f"invasion order {name}: OpenPNM {len(a)} pores, seep {len(b)}; identical "
+              f"positions {same} of {max(len(a), len(b))}; water pores differ at "
+              f"{np.count_nonzero(water_a != water_b)}")
+
+
 def main(network_path, seep_path):
     with open(network_path) as f:
         net = json.load(f)
@@ -54,6 +85,7 @@ def main(network_path, seep_path):
         return sorted(times)[len(times) // 2], out
 
     ip_seconds, _ = best_of(invasion)
+    compare_orders(pn, water, inlet, outlet, seep)
     sf_seconds, sf = best_of(stokes)
     p_openpnm = np.asarray(sf["pore.pressure"])
     p_seep = np.array(seep["pressure"])

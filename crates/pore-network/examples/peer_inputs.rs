@@ -9,7 +9,7 @@
 //! ```
 
 use pore_network::{
-    Injection, InvasionOptions, SinglePhaseFlowSolver, SquareLattice, StopAt, invade,
+    Injection, InvasionOptions, NOT_INVADED, SinglePhaseFlowSolver, SquareLattice, StopAt, invade,
     single_phase_flow, write_atomically, write_network,
 };
 use seep_core::verification::median_seconds;
@@ -35,9 +35,19 @@ fn run(args: &[String]) -> Result<String, String> {
     let reused_seconds = median_seconds(5, || {
         let _ = solver.solve(1e-3, 1e5, 0.0);
     });
+    // The invasion orders, for the script to compare with OpenPNM's: per pore the step it was
+    // invaded at, -1 for water, without trapping and with it.
+    let steps = |trapping: bool| -> Result<String, String> {
+        let inv = invade(&net, InvasionOptions { trapping, stop: StopAt::All })
+            .map_err(|e| e.to_string())?;
+        let step = |&s: &u32| if s == NOT_INVADED { "-1".to_string() } else { s.to_string() };
+        Ok(inv.pore_step.iter().map(step).collect::<Vec<_>>().join(","))
+    };
     let json = format!(
-        "{{\"size\": {size}, \"ip_seconds\": {ip_seconds:?}, \"ip_invaded\": {invaded}, \"flow_seconds\": {flow_seconds:?}, \"flow_reused_seconds\": {reused_seconds:?}, \"pressure\": [{}]}}",
-        pressure.iter().map(|p| format!("{p:?}")).collect::<Vec<_>>().join(",")
+        "{{\"size\": {size}, \"ip_seconds\": {ip_seconds:?}, \"ip_invaded\": {invaded}, \"flow_seconds\": {flow_seconds:?}, \"flow_reused_seconds\": {reused_seconds:?}, \"pressure\": [{}], \"pore_step_without_trapping\": [{}], \"pore_step_with_trapping\": [{}]}}",
+        pressure.iter().map(|p| format!("{p:?}")).collect::<Vec<_>>().join(","),
+        steps(false)?,
+        steps(true)?
     );
     write_atomically(dir.join("seep.json"), json.as_bytes()).map_err(|e| e.to_string())?;
     Ok(format!(
