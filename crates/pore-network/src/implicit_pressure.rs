@@ -130,9 +130,10 @@ impl ImplicitPressure {
                 self.values[k] = if throats == [u32::MAX] {
                     d
                 } else {
-                    -throats.iter().map(|&t| coupling(t as usize)).sum::<f64>()
+                    let value = -throats.iter().map(|&t| coupling(t as usize)).sum::<f64>();
+                    coupled |= value != 0.0;
+                    value
                 };
-                coupled |= throats != [u32::MAX] && self.values[k] != 0.0;
             }
             self.balance[j] = if coupled { 1.0 } else { 0.0 };
         }

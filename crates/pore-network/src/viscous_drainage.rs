@@ -691,10 +691,8 @@ pub fn drain(
                         .fold(0.0f64, f64::max);
                     let (x, y) = (dt.ln(), phi.ln());
                     // Every way out of the search keeps this solve: refine it first.
-                    let stop = y.abs() <= ARRIVAL_TOLERANCE
-                        || searches >= MAX_ARRIVAL_SEARCHES
-                        || !y.is_finite();
-                    if stop && !exact {
+                    let given_up = searches >= MAX_ARRIVAL_SEARCHES || !y.is_finite();
+                    if (y.abs() <= ARRIVAL_TOLERANCE || given_up) && !exact {
                         tight = true;
                         continue;
                     }
@@ -724,7 +722,7 @@ pub fn drain(
                         (dt, previous, below, above, tight) = (cap, None, None, None, false);
                         continue;
                     }
-                    if searches >= MAX_ARRIVAL_SEARCHES || !y.is_finite() {
+                    if given_up {
                         break;
                     }
                     if y < 0.0 {
