@@ -209,6 +209,7 @@ impl ImplicitPressure {
             &mut CgVectors::default(),
             &self.balance,
             |v, av| self.multiply(diagonal, v, av),
+            |ae| self.multiply(diagonal, &self.balance, ae),
             |r, z| {
                 z.copy_from_slice(r);
                 llt.solve_in_place_with_conj(

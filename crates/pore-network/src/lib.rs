@@ -23,6 +23,7 @@
 //! # Ok::<(), pore_network::Error>(())
 //! ```
 
+mod arrival_model;
 mod error;
 mod fractal_dimension;
 mod implicit_pressure;

@@ -33,6 +33,8 @@ pub(crate) struct ConjugateGradient {
     inverse_pivot: Vec<f64>,
     /// 1 on the rows with couplings, 0 on the rest: the balance correction's mode.
     balance: Vec<f64>,
+    /// Σ_j c_ij per row, so that A·balance = diagonal ∘ balance − row_sum [rows' units].
+    row_sum: Vec<f64>,
     /// Whether the pivots belong to the current couplings. They are computed by the first
     /// solve after [`Self::set_couplings`] and kept for the solves that only change the
     /// diagonal a little (an arrival search): still an SPD preconditioner, one sweep less.
@@ -62,6 +64,7 @@ impl ConjugateGradient {
             upper_sum: vec![0.0; n],
             inverse_pivot: vec![0.0; n],
             balance: vec![0.0; n],
+            row_sum: vec![0.0; n],
             factored: false,
             work: CgVectors::default(),
             iterations: 0,
@@ -97,6 +100,7 @@ impl ConjugateGradient {
             self.split[i] = self.start[i] + lower as u32;
             self.upper_sum[i] = row[lower..].iter().map(|e| e.1).sum();
             self.balance[i] = if row.is_empty() { 0.0 } else { 1.0 };
+            self.row_sum[i] = row.iter().map(|e| e.1).sum();
             self.columns.extend(row.iter().map(|e| e.0));
             self.couplings.extend(row.iter().map(|e| e.1));
         }
@@ -217,6 +221,15 @@ impl ConjugateGradient {
             &mut work,
             &self.balance,
             |v, av| self.multiply(diagonal, v, av),
+            |ae| {
+                // A e = diagonal ∘ e − (row sums of the couplings): no pass over the matrix.
+                let mut energy = 0.0;
+                for (i, v) in ae.iter_mut().enumerate() {
+                    *v = self.balance[i] * diagonal[i] - self.row_sum[i];
+                    energy += self.balance[i] * *v;
+                }
+                energy
+            },
             |r, z| self.precondition(r, z),
         );
         self.work = work;
@@ -258,7 +271,8 @@ pub(crate) struct CgStalled {
 }
 
 /// Preconditioned conjugate gradients on A x = rhs from the guess in `x` (overwritten), with
-/// `multiply(v, Av)` returning v·Av and `precondition(r, z)` setting z = M⁻¹r and returning r·z,
+/// `multiply(v, Av)` returning v·Av, `mode_product(Ae)` setting Ae for e = `balance` and
+/// returning eᵀAe, and `precondition(r, z)` setting z = M⁻¹r and returning r·z,
 /// until Σ|residual| ≤ `tolerances[0]` and |Σ residual| ≤ `tolerances[1]` (in the rows' units;
 /// the sum is a conservation defect when the rows are pore balances). Returns the iterations
 /// taken, or where it stood after `limit` iterations or at a non-finite residual.
@@ -278,6 +292,7 @@ pub(crate) fn conjugate_gradients(
     work: &mut CgVectors,
     balance: &[f64],
     mut multiply: impl FnMut(&[f64], &mut [f64]) -> f64,
+    mut mode_product: impl FnMut(&mut [f64]) -> f64,
     mut precondition: impl FnMut(&[f64], &mut [f64]) -> f64,
 ) -> Result<usize, CgStalled> {
     let n = x.len();
@@ -293,21 +308,18 @@ pub(crate) fn conjugate_gradients(
         norm += r.abs();
         sum += r;
     }
-    let mut rz = precondition(residual, preconditioned);
-    direction.copy_from_slice(preconditioned);
+    // The search direction restarts from the preconditioned residual, computed only when an
+    // iteration follows (a warm start or a correction that already meets the tests skips it).
+    let (mut restart, mut rz) = (true, 0.0);
     let mut iterations = 0;
     loop {
         if norm <= tolerances[0] && sum.abs() > tolerances[1] {
-            let mode_energy = multiply(balance, product);
+            let mode_energy = mode_product(product);
             let mode_residual: f64 = balance.iter().zip(residual.iter()).map(|(e, r)| e * r).sum();
             if mode_energy > 0.0 {
                 let delta = mode_residual / mode_energy;
                 (norm, sum) = advance(x, residual, delta, balance, product);
-                if norm <= tolerances[0] && sum.abs() <= tolerances[1] {
-                    return Ok(iterations);
-                }
-                rz = precondition(residual, preconditioned);
-                direction.copy_from_slice(preconditioned);
+                restart = true;
             }
         }
         if norm <= tolerances[0] && sum.abs() <= tolerances[1] {
@@ -315,6 +327,11 @@ pub(crate) fn conjugate_gradients(
         }
         if iterations >= limit || !norm.is_finite() {
             return Err(CgStalled { iterations, norm, sum });
+        }
+        if restart {
+            rz = precondition(residual, preconditioned);
+            direction.copy_from_slice(preconditioned);
+            restart = false;
         }
         let curvature = multiply(direction, product);
         let alpha = rz / curvature;

@@ -12,6 +12,7 @@
 //! pressure that drives at least Q through the moving menisci, and whenever the injected volume
 //! runs ahead of Q·t every meniscus is held (p_g at the lowest threshold) while the water relaxes.
 
+use crate::arrival_model::{ArrivalModel, model_root};
 use crate::implicit_pressure::ImplicitPressure;
 use crate::pressure_cg::ConjugateGradient;
 use crate::{Error, Network};
@@ -271,6 +272,12 @@ const SEARCH_FIRST_MISS: f64 = 0.3;
 /// The most solves spent locating one arrival; a step that does not converge is taken as it is
 /// (no arrival, ℓ shrinks) and the next step searches again.
 const MAX_ARRIVAL_SEARCHES: usize = 40;
+/// A loose trial bounds the arrival only when its |ln φ| exceeds this multiple of its solve's
+/// relative tolerance.
+const BRACKET_MARGIN: f64 = 100.0;
+/// The arrival model's predictions are followed while each trial's |ln φ| is at most this
+/// fraction of the last one's.
+const MODEL_GAIN: f64 = 0.1;
 
 struct Front {
     throats: Vec<u32>,
@@ -384,6 +391,9 @@ pub fn drain(
         (vec![0.0; n], vec![0.0; n], vec![1.0; n], vec![0.0; n], vec![0.0; n]);
     // The arrival search's trial before the last (for the warm start's extrapolation).
     let mut earlier_solution = vec![0.0; n];
+    // The step's reduced model of its solves (`arrival_model`), a δ = u(Δt) − u(t) buffer and
+    // one for K δ.
+    let (mut model, mut delta, mut product) = (ArrivalModel::new(n), vec![0.0; n], vec![0.0; n]);
     let mut linear_solves = 0;
     let (mut cg_iterations, mut switch_to_cholesky) = (0, false);
     let mut arrival_located = false;
@@ -585,10 +595,30 @@ pub fn drain(
                 for i in 0..n {
                     solution[i] = old[i] - p0;
                 }
-                // Event location: the step ends where the first meniscus arrives with the
-                // backward-Euler flows, φ(Δt) = max_t q_t(Δt) Δt/(A_t ℓ_t) = 1 (φ rises
-                // monotonically with Δt), found by a secant iteration on ln φ against ln Δt,
-                // started from the old-pressure estimate; capped by max_step.
+                // The arrival model of this step: f = b − K u(t) and the short-step direction
+                // (`delta` holds K u(t) first).
+                let apply_k = |x: &[f64], kx: &mut [f64]| {
+                    for i in 0..n {
+                        kx[i] = if unknown(i) { base_d[i] * x[i] } else { 0.0 };
+                    }
+                    for t in 0..m {
+                        let c = coupling(t);
+                        if c != 0.0 {
+                            let (a, b) = network.throat_pores(t);
+                            kx[a] -= c * x[b];
+                            kx[b] -= c * x[a];
+                        }
+                    }
+                };
+                apply_k(&solution, &mut delta);
+                model.reset(|storage, drive| {
+                    for i in 0..n {
+                        let known = !unknown(i);
+                        storage[i] = if known { 0.0 } else { storage_capacity[i] };
+                        drive[i] = if known { 0.0 } else { base_b[i] - delta[i] };
+                    }
+                });
+                model.add_short_step_direction(&mut delta, &mut product, apply_k);
                 let mut cap = match controls.scheme {
                     PressureScheme::Implicit { max_step } => max_step.min(idle),
                     PressureScheme::Explicit { .. } => dt,
@@ -596,6 +626,7 @@ pub fn drain(
                 let (mut previous, mut below, mut above): (Option<(f64, f64)>, _, _) =
                     (None, None::<(f64, f64)>, None::<(f64, f64)>);
                 let mut searches = 0;
+                let mut trusted = true;
                 arrival_located = false;
                 // Inexact search: a trial Δt only has to tell where the arrival is, so its solve
                 // stops at a tolerance that shrinks with the last |ln φ|; the solve whose pressures
@@ -725,10 +756,14 @@ pub fn drain(
                     if given_up {
                         break;
                     }
-                    if y < 0.0 {
-                        below = Some((x, y));
-                    } else {
-                        above = Some((x, y));
+                    // A bracket end must have the right sign: a loose solve's ln φ is trusted
+                    // only well above its tolerance (its error is of the order of `relative`).
+                    if exact || y.abs() > BRACKET_MARGIN * relative {
+                        if y < 0.0 {
+                            below = Some((x, y));
+                        } else {
+                            above = Some((x, y));
+                        }
                     }
                     // The first move uses the last arrival's slope d ln φ/d ln Δt (1 at first).
                     let slope = match previous
@@ -742,6 +777,31 @@ pub fn drain(
                         None => last_slope,
                     };
                     let mut next = x - y / slope;
+                    // Better: where the step's reduced model of its solves puts the arrival.
+                    for i in 0..n {
+                        delta[i] = if unknown(i) { solution[i] - (old[i] - p0) } else { 0.0 };
+                    }
+                    model.add_solved(&delta, 1.0 / dt, &mut product);
+                    let model_y = |x: f64| {
+                        let dt = x.exp();
+                        let c = model.coefficients(1.0 / dt)?;
+                        let phi = active
+                            .iter()
+                            .map(|&(t, i, g)| {
+                                let u =
+                                    if fixed[i] { 0.0 } else { old[i] - p0 + model.change(&c, i) };
+                                theta * g * (p_gas - p0 - u) * dt / (network.area(t) * ell[t])
+                            })
+                            .fold(0.0f64, f64::max);
+                        Some(phi.ln())
+                    };
+                    // The model's trials must gain at least MODEL_GAIN each, or the step's
+                    // search goes on without it (a model built on loose solves can settle on a
+                    // wrong root).
+                    trusted &= previous.is_none_or(|(_, yp)| y.abs() <= MODEL_GAIN * yp.abs());
+                    if trusted && let Some(root) = model_root(model_y, x, next) {
+                        next = root;
+                    }
                     if let (Some(lo), Some(hi)) = (below, above)
                         && !(next > lo.0 && next < hi.0)
                     {
