@@ -27,8 +27,11 @@ pub(crate) struct ArrivalModel {
     storage: Vec<f64>,
     /// f = b − K u(t) [m³/s].
     drive: Vec<f64>,
-    /// S-orthonormal basis vectors [Pa·√(Pa/m³)].
+    /// S-orthonormal basis vectors [Pa·√(Pa/m³)]: the first `rank` are in use, the rest are
+    /// kept for the next steps (no fresh allocation per step).
     basis: Vec<Vec<f64>>,
+    /// Basis vectors in use.
+    rank: usize,
     /// H = Vᵀ K V, row-major k × k [1/s].
     reduced: Vec<f64>,
     /// g = Vᵀ f [√(Pa/m³)·m³/s].
@@ -42,6 +45,7 @@ impl ArrivalModel {
             storage: vec![0.0; n],
             drive: vec![0.0; n],
             basis: Vec::new(),
+            rank: 0,
             reduced: Vec::new(),
             projected_drive: Vec::new(),
         }
@@ -51,14 +55,9 @@ impl ArrivalModel {
     /// basis is emptied.
     pub(crate) fn reset(&mut self, fill: impl FnOnce(&mut [f64], &mut [f64])) {
         fill(&mut self.storage, &mut self.drive);
-        self.basis.clear();
+        self.rank = 0;
         self.reduced.clear();
         self.projected_drive.clear();
-    }
-
-    /// The S inner product.
-    fn s_dot(&self, x: &[f64], y: &[f64]) -> f64 {
-        self.storage.iter().zip(x.iter().zip(y)).map(|(s, (a, b))| s * a * b).sum()
     }
 
     /// Adds the solved `delta` = δ(s) at `s` = 1/Δt [1/s] to the basis, with K δ = f − s S δ
@@ -88,49 +87,82 @@ impl ArrivalModel {
     }
 
     /// Adds `x` (zero off the unknowns) to the basis given `product` = K x (nothing when the
-    /// basis is full or x lies in its span): Gram–Schmidt in the S inner product, and the new
-    /// row of H = Vᵀ K V from the product.
+    /// basis is full or x lies in its span): classical Gram–Schmidt twice in the S inner
+    /// product, and the new row of H = Vᵀ K V from the product; four fused passes.
     pub(crate) fn add_with_product(&mut self, x: &[f64], product: &[f64]) {
-        let k = self.basis.len();
+        let k = self.rank;
         if k >= MAX_BASIS {
             return;
         }
-        let size = self.s_dot(x, x).sqrt();
+        if self.basis.len() == k {
+            self.basis.push(vec![0.0; x.len()]);
+        }
+        let (used, rest) = self.basis.split_at_mut(k);
+        let w = &mut rest[0];
+        // Pass 1: α = Vᵀ S x, Vᵀ K x, xᵀ S x and xᵀ K x.
+        let (mut alpha, mut vkx) = ([0.0; MAX_BASIS], [0.0; MAX_BASIS]);
+        let (mut size, mut xkx) = (0.0, 0.0);
+        for i in 0..x.len() {
+            let (sx, p) = (self.storage[i] * x[i], product[i]);
+            for (j, v) in used.iter().enumerate() {
+                alpha[j] += v[i] * sx;
+                vkx[j] += v[i] * p;
+            }
+            size += x[i] * sx;
+            xkx += x[i] * p;
+        }
+        let size = size.sqrt();
         if !(size.is_finite() && size > 0.0) {
             return;
         }
-        let mut w = x.to_vec();
-        let mut alpha = vec![0.0; k];
-        for _ in 0..2 {
-            for (j, v) in self.basis.iter().enumerate() {
-                let a = self.s_dot(v, &w);
-                alpha[j] += a;
-                w.iter_mut().zip(v).for_each(|(w, v)| *w -= a * v);
+        // Pass 2: w = x − V α and the second α' = Vᵀ S w; pass 3: w −= V α', β² = wᵀ S w, wᵀ f.
+        let mut again = [0.0; MAX_BASIS];
+        for i in 0..x.len() {
+            let mut wi = x[i];
+            for (j, v) in used.iter().enumerate() {
+                wi -= alpha[j] * v[i];
+            }
+            w[i] = wi;
+            let swi = self.storage[i] * wi;
+            for (j, v) in used.iter().enumerate() {
+                again[j] += v[i] * swi;
             }
         }
-        let beta = self.s_dot(&w, &w).sqrt();
+        let (mut beta, mut g) = (0.0, 0.0);
+        for i in 0..x.len() {
+            let mut wi = w[i];
+            for (j, v) in used.iter().enumerate() {
+                wi -= again[j] * v[i];
+            }
+            w[i] = wi;
+            beta += self.storage[i] * wi * wi;
+            g += wi * self.drive[i];
+        }
+        let beta = beta.sqrt();
         if beta.is_nan() || beta <= IN_SPAN * size {
             return;
         }
+        // Pass 4: normalise.
         w.iter_mut().for_each(|w| *w /= beta);
-        let dot = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(a, b)| a * b).sum() };
+        for j in 0..k {
+            alpha[j] += again[j];
+        }
         let h = |i: usize, j: usize| self.reduced[i * k + j];
-        // v_iᵀ K x from the product, then w = (x − Σ α_j v_j)/β.
-        let vkx: Vec<f64> = self.basis.iter().map(|v| dot(v, product)).collect();
+        // v_iᵀ K w with w = (x − Σ α_j v_j)/β, and wᵀ K w.
         let column: Vec<f64> = (0..k)
             .map(|i| (vkx[i] - (0..k).map(|j| alpha[j] * h(i, j)).sum::<f64>()) / beta)
             .collect();
-        let xkx = dot(x, product);
         let quadratic: f64 =
             (0..k).map(|i| (0..k).map(|j| alpha[i] * alpha[j] * h(i, j)).sum::<f64>()).sum();
-        let cross: f64 = alpha.iter().zip(&vkx).map(|(a, v)| a * v).sum();
+        let cross: f64 = (0..k).map(|j| alpha[j] * vkx[j]).sum();
         let corner = (xkx - 2.0 * cross + quadratic) / (beta * beta);
-        self.grow(column, corner, dot(&w, &self.drive), w);
+        self.grow(column, corner, g / beta);
     }
 
-    /// Appends the basis vector `v` with its column of H, its diagonal entry and its g.
-    fn grow(&mut self, column: Vec<f64>, corner: f64, g: f64, v: Vec<f64>) {
-        let k = self.basis.len();
+    /// Takes the basis vector after the used ones in, with its column of H, its diagonal entry
+    /// and its g.
+    fn grow(&mut self, column: Vec<f64>, corner: f64, g: f64) {
+        let k = self.rank;
         let mut grown = vec![0.0; (k + 1) * (k + 1)];
         for i in 0..k {
             grown[i * (k + 1)..i * (k + 1) + k].copy_from_slice(&self.reduced[i * k..i * k + k]);
@@ -140,13 +172,13 @@ impl ArrivalModel {
         grown[k * (k + 1) + k] = corner;
         self.reduced = grown;
         self.projected_drive.push(g);
-        self.basis.push(v);
+        self.rank += 1;
     }
 
     /// The coefficients c(s) of δ(s) ≈ V c, or None when (s I + H) is not positive definite
     /// (a model spoiled by loose solves).
     pub(crate) fn coefficients(&self, s: f64) -> Option<Vec<f64>> {
-        let k = self.basis.len();
+        let k = self.rank;
         let a = Mat::<f64>::from_fn(k, k, |i, j| {
             // The symmetric part of H (loose solves leave it a little asymmetric).
             0.5 * (self.reduced[i * k + j] + self.reduced[j * k + i]) + if i == j { s } else { 0.0 }
@@ -159,7 +191,7 @@ impl ArrivalModel {
 
     /// δ_i of the model with coefficients `c`.
     pub(crate) fn change(&self, c: &[f64], i: usize) -> f64 {
-        self.basis.iter().zip(c).map(|(v, c)| v[i] * c).sum()
+        self.basis[..self.rank].iter().zip(c).map(|(v, c)| v[i] * c).sum()
     }
 }
 
@@ -229,7 +261,7 @@ mod tests {
         }
         // A fourth solve lies in the span: nothing is added.
         model.add_solved(&solve(3.0), 3.0, &mut scratch);
-        assert_eq!(model.basis.len(), 3);
+        assert_eq!(model.rank, 3);
     }
 
     /// The secant root finder finds ln x = ln 2 of y = ln(x²/4) in ln x.

@@ -16,6 +16,10 @@ use crate::{Error, Network};
 /// The couplings of the current matrix (CSR by row; in each row the lower neighbours first),
 /// the preconditioner's pivots and the CG work vectors.
 pub(crate) struct ConjugateGradient {
+    /// Row i's (throat, neighbour) pairs are `ordered[row_start[i]..row_start[i + 1]]`, in the
+    /// order of its entries.
+    row_start: Vec<u32>,
+    ordered: Vec<(u32, u32)>,
     /// Row i is `start[i]..start[i + 1]` in `columns` / `couplings` / `scaled`, its lower part
     /// `start[i]..split[i]`.
     start: Vec<u32>,
@@ -55,7 +59,23 @@ impl ConjugateGradient {
     /// Empty couplings and work vectors for `network`.
     pub(crate) fn new(network: &Network) -> Self {
         let n = network.pore_count();
+        // Each row's (throat, neighbour) pairs in the order the rows keep their entries: lower
+        // neighbours first, in increasing column order, then the upper ones in decreasing
+        // order, so that a sweep meets its neighbour i ∓ 1 last (stable: parallel throats keep
+        // their order). Fixed by the network, so sorted once.
+        let mut row_start = Vec::with_capacity(n + 1);
+        let mut ordered = Vec::with_capacity(2 * network.throat_count());
+        for i in 0..n {
+            row_start.push(ordered.len() as u32);
+            let first = ordered.len();
+            ordered.extend(network.neighbours(i).map(|(t, j)| (t as u32, j as u32)));
+            ordered[first..]
+                .sort_by_key(|e| if (e.1 as usize) < i { (0, e.1) } else { (1, u32::MAX - e.1) });
+        }
+        row_start.push(ordered.len() as u32);
         ConjugateGradient {
+            row_start,
+            ordered,
             start: vec![0; n + 1],
             split: vec![0; n],
             columns: Vec::with_capacity(2 * network.throat_count()),
@@ -81,28 +101,31 @@ impl ConjugateGradient {
     /// Sets the off-diagonal couplings: `coupling(t)` is the conductance of throat t between two
     /// unknown pores (0 to decouple). Kept until the next call, so a run of solves that only
     /// changes the diagonal (a time-step search) sets them once.
-    pub(crate) fn set_couplings(&mut self, network: &Network, coupling: impl Fn(usize) -> f64) {
-        let n = network.pore_count();
+    pub(crate) fn set_couplings(&mut self, coupling: impl Fn(usize) -> f64) {
+        let n = self.split.len();
         self.columns.clear();
         self.couplings.clear();
-        let mut row: Vec<(u32, f64)> = Vec::new();
         for i in 0..n {
             self.start[i] = self.columns.len() as u32;
-            row.clear();
-            row.extend(
-                network.neighbours(i).map(|(t, j)| (j as u32, coupling(t))).filter(|e| e.1 != 0.0),
-            );
-            // Lower neighbours first, in increasing column order, then the upper ones in
-            // decreasing order: a sweep meets its neighbour i ∓ 1 last (stable: parallel
-            // throats keep their order).
-            row.sort_by_key(|e| if e.0 < i as u32 { (0, e.0) } else { (1, u32::MAX - e.0) });
-            let lower = row.iter().filter(|e| (e.0 as usize) < i).count();
-            self.split[i] = self.start[i] + lower as u32;
-            self.upper_sum[i] = row[lower..].iter().map(|e| e.1).sum();
-            self.balance[i] = if row.is_empty() { 0.0 } else { 1.0 };
-            self.row_sum[i] = row.iter().map(|e| e.1).sum();
-            self.columns.extend(row.iter().map(|e| e.0));
-            self.couplings.extend(row.iter().map(|e| e.1));
+            let (mut lower, mut upper, mut total) = (0u32, 0.0, 0.0);
+            let pairs = &self.ordered[self.row_start[i] as usize..self.row_start[i + 1] as usize];
+            for &(t, j) in pairs {
+                let c = coupling(t as usize);
+                if c != 0.0 {
+                    if (j as usize) < i {
+                        lower += 1;
+                    } else {
+                        upper += c;
+                    }
+                    total += c;
+                    self.columns.push(j);
+                    self.couplings.push(c);
+                }
+            }
+            self.split[i] = self.start[i] + lower;
+            self.upper_sum[i] = upper;
+            self.row_sum[i] = total;
+            self.balance[i] = if self.columns.len() as u32 > self.start[i] { 1.0 } else { 0.0 };
         }
         self.start[n] = self.columns.len() as u32;
         self.scaled.resize(self.couplings.len(), 0.0);
@@ -396,7 +419,7 @@ mod tests {
             .solve(0, &diagonal, coupling, &mut direct)
             .unwrap();
         let mut cg = ConjugateGradient::new(&net);
-        cg.set_couplings(&net, coupling);
+        cg.set_couplings(coupling);
         let mut x = vec![0.0; n];
         cg.solve(0, &diagonal, &rhs, &mut x, 1e-12, 1e-12).unwrap();
         for (a, b) in x.iter().zip(&direct) {

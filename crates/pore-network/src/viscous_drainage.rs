@@ -358,6 +358,20 @@ pub fn drain(
     let mut pressure = vec![p0; n];
     let mut ell: Vec<f64> = network.data().throat_length.clone();
     let mut front = Front { throats: Vec::new(), slot: vec![u32::MAX; m] };
+    // The throats from a free pore to a fixed one (throat, free pore, fixed pore): the
+    // outflow through the drained boundary.
+    let boundary_throats: Vec<(usize, usize, usize)> = (0..m)
+        .filter_map(|t| {
+            let (a, b) = network.throat_pores(t);
+            match (fixed[a], fixed[b]) {
+                (false, true) => Some((t, a, b)),
+                (true, false) => Some((t, b, a)),
+                _ => None,
+            }
+        })
+        .collect();
+    // The pressures at the start of a step [Pa].
+    let mut old = vec![p0; n];
     for &i in &network.data().inlet {
         gas[i] = true;
     }
@@ -538,7 +552,7 @@ pub fn drain(
             }));
         }
         // 3. Pressure update.
-        let old = pressure.clone();
+        old.copy_from_slice(&pressure);
         let mut dt = dt;
         match implicit.as_mut() {
             None => {
@@ -589,7 +603,7 @@ pub fn drain(
                     if unknown(a) && unknown(b) { water_conductance[t] } else { 0.0 }
                 };
                 match solver {
-                    ImplicitSolver::Iterative(cg) => cg.set_couplings(network, coupling),
+                    ImplicitSolver::Iterative(cg) => cg.set_couplings(coupling),
                     ImplicitSolver::Direct(direct) => direct.forget(),
                 }
                 for i in 0..n {
@@ -814,13 +828,11 @@ pub fn drain(
                 for i in (0..n).filter(|&i| unknown(i)) {
                     pressure[i] = solution[i] + p0;
                 }
-                for (t, &g) in water_conductance.iter().enumerate() {
-                    let (a, b) = network.throat_pores(t);
-                    if gas[a] || gas[b] || fixed[a] == fixed[b] {
-                        continue;
+                for &(t, inner, outer) in &boundary_throats {
+                    if !gas[inner] && !gas[outer] {
+                        volumes.outflow +=
+                            water_conductance[t] * (pressure[inner] - old[outer]) * dt;
                     }
-                    let (inner, outer) = if fixed[a] { (b, a) } else { (a, b) };
-                    volumes.outflow += g * (pressure[inner] - old[outer]) * dt;
                 }
                 flows.clear();
                 for &(_, i, g) in &active {
