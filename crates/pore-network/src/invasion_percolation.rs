@@ -2,17 +2,19 @@
 //! and without trapping, in O(N log N).
 //!
 //! The front is a priority queue of throats keyed by entry pressure 2γ/r, ties broken by the
-//! lower throat index: throats are ranked once (a bucket pass on the entry pressures' bits,
-//! expected O(M), its two halves on two rayon tasks), each pore's throats are listed with their
-//! ranks, and the queue holds exactly the front throats' ranks in a 64-ary bit-set hierarchy
-//! (invading a pore queues its throats to water and unqueues its throats to gas). Trapping uses
-//! the fact that a trapped water cluster is enclosed by gas: the non-trapping sequence
-//! restricted to untrapped pores *is* the trapping sequence. So the non-trapping invasion runs
-//! first, logging each step's water neighbours, and a union-find pass run backwards over that
-//! log marks the pores whose water cluster had lost the outlet when they were reached
-//! (O(N α(N)), no search per step); the same pass collects the trapped clusters.
+//! lower throat index. No full sort is made: a counting pass on the entry pressures' bits puts
+//! the throats into about M/4 buckets and gives each a *slot* (a bucket's slots consecutive, in
+//! throat order; O(M), on two rayon tasks), each pore's throats are listed with their slots,
+//! the queue holds exactly the front throats' slots in a 64-ary bit-set hierarchy (invading a
+//! pore queues its throats to water and unqueues its throats to gas), and a pop settles the
+//! order among the queued slots of the lowest bucket by (entry-pressure bits, throat index).
+//! Trapping uses the fact that a trapped water cluster is enclosed by gas: the non-trapping
+//! sequence restricted to untrapped pores *is* the trapping sequence. So the non-trapping invasion
+//! runs first, logging each step's water neighbours, and a union-find pass run backwards over that
+//! log marks the pores whose water cluster had lost the outlet when they were reached (O(N α(N)),
+//! no search per step); the same pass collects the trapped clusters.
 
-use crate::rank_queue::RankQueue;
+use crate::rank_queue::{DEPTH_4_RANKS, RankQueue};
 use crate::union_find::UnionFind;
 use crate::{Error, Network};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -81,182 +83,235 @@ impl Invasion {
     }
 }
 
-/// A throat being ranked: its key and index.
-#[derive(Debug, Clone, Copy, Default)]
-struct RankedThroat {
-    /// The entry pressure's bit pattern (positive floats order as their bits).
-    key: u64,
-    /// The throat index.
-    throat: u32,
-}
-
-/// Per pore, its (throat rank, neighbouring pore) pairs in one compact CSR array, so that
-/// invading a pore reads one short run of memory instead of the throat adjacency and then the
-/// scattered ranks of its throats.
-struct RankedAdjacency {
-    /// Offsets into `entries`, one per pore plus one.
+/// Per pore, its (throat slot, neighbouring pore) pairs in one compact array, so that invading
+/// a pore reads one short run of memory instead of the throat adjacency and then the scattered
+/// slots of its throats. When no pore has more than [`MAX_STRIDE`] throats the rows have a
+/// fixed stride (the largest degree, short rows padded), so a row's place is a
+/// multiplication rather than a load of its offset on the pop's dependent chain. A padding
+/// entry is (M, N): slot M is never queued and the sequence's state of pore N is gas, so it
+/// takes the branch that unqueues (a no-op) without a test of its own.
+struct SlotAdjacency {
+    /// Entries per row when the stride is fixed, 0 for offset rows.
+    stride: usize,
+    /// Offsets into `entries`, one per pore plus one (empty when the stride is fixed).
     start: Vec<u32>,
-    /// (rank, neighbour) pairs grouped by pore, in the network's adjacency order.
+    /// (slot, neighbour) pairs grouped by pore, in the network's adjacency order.
     entries: Vec<(u32, u32)>,
 }
 
-impl RankedAdjacency {
-    /// Built from the network's adjacency and each throat's rank (`rank` empty when the
+/// The largest degree for which [`SlotAdjacency`] rows have a fixed stride.
+const MAX_STRIDE: usize = 8;
+
+impl SlotAdjacency {
+    /// Built from the network's adjacency and each throat's slot (`slot` empty when the
     /// network has no throats).
-    fn new(network: &Network, rank: &[u32]) -> Self {
+    fn new(network: &Network, slot: &[u32]) -> Self {
         let n = network.pore_count();
+        let degree = (0..n).map(|p| network.adjacency(p).len()).max().unwrap_or(0);
+        // Fixed rows when the padding at most doubles the entries; the two halves of the
+        // rows are filled by two rayon tasks.
+        if (1..=MAX_STRIDE).contains(&degree) && n * degree <= 4 * slot.len() {
+            let mut entries = vec![(slot.len() as u32, n as u32); n * degree];
+            let fill = |first: usize, rows: &mut [(u32, u32)]| {
+                for (k, row) in rows.chunks_exact_mut(degree).enumerate() {
+                    for (e, &(t, q)) in row.iter_mut().zip(network.adjacency(first + k)) {
+                        *e = (slot[t as usize], q);
+                    }
+                }
+            };
+            let (low, high) = entries.split_at_mut(n / 2 * degree);
+            rayon::join(|| fill(0, low), || fill(n / 2, high));
+            return SlotAdjacency { stride: degree, start: Vec::new(), entries };
+        }
         let mut start = Vec::with_capacity(n + 1);
-        let mut entries = Vec::with_capacity(2 * rank.len());
+        let mut entries = Vec::with_capacity(2 * slot.len());
         start.push(0);
         for p in 0..n {
-            entries.extend(network.adjacency(p).iter().map(|&(t, q)| (rank[t as usize], q)));
+            entries.extend(network.adjacency(p).iter().map(|&(t, q)| (slot[t as usize], q)));
             start.push(entries.len() as u32);
         }
-        RankedAdjacency { start, entries }
+        SlotAdjacency { stride: 0, start, entries }
     }
 
-    /// The (rank, neighbour) pairs of `pore`.
+    /// The (slot, neighbour) pairs of `pore`, possibly followed by padding entries (M, N).
     #[inline]
     fn of(&self, pore: usize) -> &[(u32, u32)] {
-        &self.entries[self.start[pore] as usize..self.start[pore + 1] as usize]
+        if self.stride != 0 {
+            &self.entries[pore * self.stride..(pore + 1) * self.stride]
+        } else {
+            &self.entries[self.start[pore] as usize..self.start[pore + 1] as usize]
+        }
     }
 }
 
-/// The throat of each rank in the order (entry pressure, throat index), and each pore's
-/// (throat rank, neighbour) list: the front queue holds ranks.
+/// The front's order of the throats: throats are grouped into buckets of nearby entry
+/// pressures, each throat has a *slot* (its bucket's slots are consecutive, in throat order),
+/// and the queue pops the lowest queued slot of the lowest bucket and settles the order inside
+/// that bucket by (entry-pressure bits, throat index) at pop time. So no full sort is made.
 ///
-/// Positive floats order as their bits, so the keys are the entry pressures' bit patterns. One
-/// counting pass distributes the throats into about M/2 buckets by the leading bits of
-/// (key − min key), stably (so equal keys stay in throat order), and each bucket — a handful of
-/// throats for any spread of apertures that is not pathological — is finished by an insertion
-/// sort on the key (a comparison sort above 16). Expected O(M); a degenerate distribution (all
-/// keys in one bucket) falls back to O(M log M).
+/// Positive floats order as their bits, so the keys are the entry pressures' bit patterns; a
+/// counting pass over about M/4 buckets by the leading bits of (key − min key) gives the slots
+/// (stably, so equal keys stay in throat order). Expected O(M); a bucket of more than 64
+/// throats (a degenerate spread, e.g. all apertures equal) is sorted at once and split into
+/// single slots, O(M log M) at worst, so a pop never scans more than two queue words.
+struct Slots<'a> {
+    /// Throat apertures [m] (a key is recomputed from them, not stored).
+    aperture: &'a [f64],
+    /// 2γ [N/m].
+    two_gamma: f64,
+    /// The throat in each slot.
+    throat_of_slot: Vec<u32>,
+    /// One bit per slot, set on the first slot of each bucket.
+    first_of_bucket: Vec<u64>,
+}
+
+/// How throats fall into buckets: bucket = (key − lo) >> shift.
+#[derive(Clone, Copy)]
+struct Buckets {
+    /// 2γ [N/m].
+    two_gamma: f64,
+    /// The smallest key.
+    lo: u64,
+    /// The shift.
+    shift: u32,
+}
+
+impl Buckets {
+    /// The bucket of a throat of aperture `r`; Eq 40, spelled as `Network::entry_pressure` so
+    /// the bits agree.
+    #[inline]
+    fn of(self, r: f64) -> usize {
+        (((self.two_gamma / r).to_bits() - self.lo) >> self.shift) as usize
+    }
+}
+
+/// The slots of the throats and each pore's (slot, neighbour) list: the front queue holds
+/// slots. The counting, slot and adjacency passes each run as two rayon tasks over halves of
+/// the throats or pores; every slot lands at the same place on any thread count.
 #[inline(never)]
-fn ranks(network: &Network) -> (Vec<u32>, RankedAdjacency) {
+fn slots(network: &Network) -> (Slots<'_>, SlotAdjacency) {
     let d = network.data();
     let m = network.throat_count();
-    if m == 0 {
-        return (Vec::new(), RankedAdjacency::new(network, &[]));
-    }
     let two_gamma = 2.0 * d.surface_tension;
-    // Eq 40, spelled as `Network::entry_pressure` so the bits agree.
-    let keys: Vec<u64> = d.throat_aperture.iter().map(|&r| (two_gamma / r).to_bits()).collect();
-    let (mut lo, mut hi) = (u64::MAX, 0);
-    for &k in &keys {
-        if k < lo {
-            lo = k;
-        }
-        if k > hi {
-            hi = k;
-        }
-    }
-    let bucket_bits = (m / 2).max(1).ilog2();
+    // The key falls as the aperture grows (a correctly rounded division is monotone).
+    let (r_min, r_max) =
+        d.throat_aperture.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &r| (a.min(r), b.max(r)));
+    let (lo, hi) = if m == 0 {
+        (0, 0)
+    } else {
+        ((two_gamma / r_max).to_bits(), (two_gamma / r_min).to_bits())
+    };
+    let bucket_bits = (m / 4).max(1).ilog2();
     let span_bits = 64 - (hi - lo).leading_zeros();
     let shift = span_bits.saturating_sub(bucket_bits);
     let buckets = ((hi - lo) >> shift) as usize + 1;
-    let mut start = vec![0u32; buckets + 2];
-    for &k in &keys {
-        start[((k - lo) >> shift) as usize + 2] += 1;
+    let bucket = Buckets { two_gamma, lo, shift };
+    let (low_throats, high_throats) = d.throat_aperture.split_at(m / 2);
+    let count = |apertures: &[f64]| {
+        let mut count = vec![0u32; buckets];
+        for &r in apertures {
+            count[bucket.of(r)] += 1;
+        }
+        count
+    };
+    let (mut low_next, mut high_next) = rayon::join(|| count(low_throats), || count(high_throats));
+    // Each half's first slot in every bucket: the low half's throats come first.
+    let mut first_of_bucket = vec![0u64; m.div_ceil(64).max(1)];
+    let mut begin = 0u32;
+    for (low, high) in low_next.iter_mut().zip(high_next.iter_mut()) {
+        let (l, h) = (*low, *high);
+        if l + h != 0 {
+            first_of_bucket[begin as usize >> 6] |= 1 << (begin & 63);
+        }
+        (*low, *high) = (begin, begin + l);
+        begin += l + h;
     }
-    let largest = start.iter().copied().max().unwrap_or(0);
-    for b in 2..start.len() {
-        start[b] += start[b - 1];
-    }
-    let mut sorted = vec![RankedThroat::default(); m];
-    let mut throat_of_rank = vec![0u32; m];
-    let rank: Vec<AtomicU32> = (0..m).map(|_| AtomicU32::new(0)).collect();
-    // Two halves of the bucket range, each distributed, sorted and inverted by its own task
-    // (rayon, so two threads when two are free): every record and rank lands at the same place
-    // on any thread count.
-    let middle = buckets / 2;
-    let begin_high = start[middle + 1] as usize;
-    let (low, high) = sorted.split_at_mut(begin_high);
-    let (low_throats, high_throats) = throat_of_rank.split_at_mut(begin_high);
-    let (low_slots, high_slots) = start[1..buckets + 1].split_at_mut(middle);
-    let run = Distribution { keys: &keys, lo, shift, largest, rank: &rank };
+    let throat_of_slot: Vec<AtomicU32> = (0..m).map(|_| AtomicU32::new(0)).collect();
+    let mut slot = vec![0u32; m];
+    let (low_slots, high_slots) = slot.split_at_mut(m / 2);
+    let assign = |apertures: &[f64], first: usize, next: &mut [u32], slots: &mut [u32]| {
+        for (k, (&r, slot)) in apertures.iter().zip(slots.iter_mut()).enumerate() {
+            let s = &mut next[bucket.of(r)];
+            *slot = *s;
+            throat_of_slot[*s as usize].store((first + k) as u32, Ordering::Relaxed);
+            *s += 1;
+        }
+    };
     rayon::join(
-        || run.bucket_range(0, low_slots, low, low_throats, 0),
-        || run.bucket_range(middle, high_slots, high, high_throats, begin_high),
+        || assign(low_throats, 0, &mut low_next, low_slots),
+        || assign(high_throats, m / 2, &mut high_next, high_slots),
     );
-    let rank: Vec<u32> = rank.into_iter().map(AtomicU32::into_inner).collect();
-    let adjacency = RankedAdjacency::new(network, &rank);
-    (throat_of_rank, adjacency)
-}
-
-/// The inputs of the distribution pass of [`ranks`], shared by its two tasks.
-struct Distribution<'a> {
-    /// Entry-pressure bits per throat.
-    keys: &'a [u64],
-    /// The smallest key.
-    lo: u64,
-    /// Bucket of a key: (key − lo) >> shift.
-    shift: u32,
-    /// The most throats in one bucket.
-    largest: u32,
-    /// Rank per throat, written by both tasks (disjoint throats).
-    rank: &'a [AtomicU32],
-}
-
-impl Distribution<'_> {
-    /// Distributes the throats of buckets `first .. first + slots.len()` into `out` (whose
-    /// first record has rank `begin`; `slots[i]` is the rank at which bucket `first + i`
-    /// begins, and becomes where it ends), sorts each bucket, and writes the ranks and the
-    /// throats in rank order into `throats`.
-    fn bucket_range(
-        &self,
-        first: usize,
-        slots: &mut [u32],
-        out: &mut [RankedThroat],
-        throats: &mut [u32],
-        begin: usize,
-    ) {
-        let last = first + slots.len();
-        for (t, &key) in self.keys.iter().enumerate() {
-            let bucket = ((key - self.lo) >> self.shift) as usize;
-            if bucket < first || bucket >= last {
-                continue;
-            }
-            let slot = &mut slots[bucket - first];
-            out[*slot as usize - begin] = RankedThroat { key, throat: t as u32 };
-            *slot += 1;
-        }
-        if self.largest <= 16 {
-            // Every bucket is short and the buckets are in order: one insertion pass over the
-            // whole range moves each record at most within its bucket. Stable, so equal keys
-            // keep their throat order from the distribution pass.
-            insertion_sort_by_key(out);
-        } else {
-            let mut from = 0;
-            for &end in slots.iter() {
-                let run = &mut out[from..end as usize - begin];
-                from = end as usize - begin;
-                if run.len() > 16 {
-                    run.sort_unstable_by_key(|r| (r.key, r.throat));
-                } else {
-                    insertion_sort_by_key(run);
-                }
+    drop(low_next);
+    let mut throat_of_slot: Vec<u32> =
+        throat_of_slot.into_iter().map(AtomicU32::into_inner).collect();
+    // A bucket of more than 64 slots (a degenerate spread: many equal or nearly equal keys) is
+    // sorted now by (key, throat) and split into single slots, so that a pop never scans more
+    // than two queue words.
+    let mut begin = 0;
+    for &end in &high_next {
+        let end = end as usize;
+        if end - begin > 64 {
+            let run = &mut throat_of_slot[begin..end];
+            run.sort_unstable_by_key(|&t| {
+                ((two_gamma / d.throat_aperture[t as usize]).to_bits(), t)
+            });
+            for (s, &t) in (begin..end).zip(run.iter()) {
+                first_of_bucket[s >> 6] |= 1 << (s & 63);
+                slot[t as usize] = s as u32;
             }
         }
-        for (k, (r, throat)) in out.iter().zip(throats.iter_mut()).enumerate() {
-            self.rank[r.throat as usize].store((begin + k) as u32, Ordering::Relaxed);
-            *throat = r.throat;
-        }
+        begin = end;
     }
+    drop(high_next);
+    let adjacency = SlotAdjacency::new(network, &slot);
+    (Slots { aperture: &d.throat_aperture, two_gamma, throat_of_slot, first_of_bucket }, adjacency)
 }
 
-/// Stable insertion sort of `run` by key (O(length + inversions)).
-fn insertion_sort_by_key(run: &mut [RankedThroat]) {
-    for i in 1..run.len() {
-        let x = run[i];
-        if run[i - 1].key <= x.key {
-            continue;
+impl Slots<'_> {
+    /// Removes and returns the front's next slot: among the queued slots of the bucket of
+    /// the lowest queued slot, the one of lowest (entry-pressure bits, throat index) — within
+    /// a bucket, slots are in throat order, so (key, slot) orders the same.
+    #[inline]
+    fn pop<const DEPTH: usize>(&self, queue: &mut RankQueue<DEPTH>) -> Option<usize> {
+        let lowest = queue.min()?;
+        let mut best = lowest;
+        let mut w = lowest >> 6;
+        // The bits above `lowest` in its word.
+        let mut above = (!0u64 << (lowest & 63)) << 1;
+        loop {
+            let next_bucket = self.first_of_bucket[w] & above;
+            let in_bucket =
+                if next_bucket != 0 { next_bucket & next_bucket.wrapping_neg() } else { 0 };
+            let rivals = queue.word(w) & above & in_bucket.wrapping_sub(1);
+            if rivals != 0 {
+                best = self.settle(best, w, rivals);
+            }
+            w += 1;
+            if next_bucket != 0 || w == self.first_of_bucket.len() {
+                break;
+            }
+            above = !0;
         }
-        let mut j = i;
-        while j > 0 && run[j - 1].key > x.key {
-            run[j] = run[j - 1];
-            j -= 1;
+        queue.remove(best);
+        Some(best)
+    }
+
+    /// The lowest (key, slot) of slot `best` and the slots whose bits are set in `rivals`
+    /// (word `w` of the queue).
+    #[cold]
+    fn settle(&self, mut best: usize, w: usize, mut rivals: u64) -> usize {
+        let key =
+            |s: usize| (self.two_gamma / self.aperture[self.throat_of_slot[s] as usize]).to_bits();
+        let mut best_key = key(best);
+        while rivals != 0 {
+            let s = (w << 6) | rivals.trailing_zeros() as usize;
+            rivals &= rivals - 1;
+            let k = key(s);
+            if k < best_key {
+                (best, best_key) = (s, k);
+            }
         }
-        run[j] = x;
+        best
     }
 }
 
@@ -282,13 +337,13 @@ impl WaterNeighbours {
     }
 }
 
-/// One step of the sequence, compact (8 bytes): the pore invaded and the rank of its throat.
+/// One step of the sequence, compact (8 bytes): the pore invaded and the slot of its throat.
 #[derive(Debug, Clone, Copy)]
 struct Step {
     /// The pore invaded.
     pore: u32,
-    /// The rank of the throat it was invaded through.
-    rank: u32,
+    /// The slot of the throat it was invaded through.
+    slot: u32,
 }
 
 /// The non-trapping invasion sequence until the stop rule holds or the front empties, the
@@ -298,20 +353,23 @@ struct Step {
 /// The front queue holds exactly the throats with one gas and one water pore: invading a pore
 /// queues its throats to water and unqueues its throats to gas, so every pop invades. A throat
 /// is queued once, from its first gas pore, so the water pore it leads to is noted then, in a
-/// rank-indexed table of 4 bytes a throat: a pop reads that small table (cache-resident on
-/// mid-sized networks) and then the pore's run of `adjacency`, nothing else. Steps are logged
-/// as 8-byte records (pore, rank); the result's 32-byte steps are made once, for the kept ones.
+/// slot-indexed table of 4 bytes a throat: a pop reads that small table (cache-resident on
+/// mid-sized networks) and then the pore's row of `adjacency`, nothing else. Steps are logged
+/// as 8-byte records (pore, slot); the result's 32-byte steps are made once, for the kept ones.
+/// The state has one more byte, gas, for the padding entries' pore N.
 #[inline(never)]
-fn sequence(
+fn sequence<const DEPTH: usize>(
     network: &Network,
-    adjacency: &RankedAdjacency,
+    slots: &Slots,
+    adjacency: &SlotAdjacency,
     stop: StopAt,
     log: bool,
 ) -> (Vec<Step>, Vec<u8>, WaterNeighbours) {
     let n = network.pore_count();
-    let mut state = vec![0u8; n];
+    let mut state = vec![0u8; n + 1];
+    state[n] = GAS;
     let mut water = WaterNeighbours::default();
-    let mut queue = RankQueue::new(network.throat_count());
+    let mut queue = RankQueue::<DEPTH>::new(network.throat_count() + 1);
     let mut leads_to = vec![0u32; network.throat_count()];
     let total: f64 = network.data().pore_volume.iter().sum();
     let mut volume = 0.0;
@@ -321,6 +379,7 @@ fn sequence(
     }
     let breakthrough = stop == StopAt::Breakthrough;
     if breakthrough && network.data().inlet.iter().any(|&p| network.is_outlet(p)) {
+        state.truncate(n);
         return (Vec::new(), state, water);
     }
     let target = match stop {
@@ -341,7 +400,7 @@ fn sequence(
         water.end.reserve(capacity);
         water.pores.reserve(2 * capacity);
     }
-    while let Some(k) = queue.pop_min() {
+    while let Some(k) = slots.pop(&mut queue) {
         let pore = leads_to[k] as usize;
         if let Some(target) = target {
             if volume / total >= target {
@@ -350,7 +409,7 @@ fn sequence(
             volume += network.volume(pore);
         }
         state[pore] = GAS;
-        steps.push(Step { pore: pore as u32, rank: k as u32 });
+        steps.push(Step { pore: pore as u32, slot: k as u32 });
         if breakthrough && network.is_outlet(pore) {
             if log {
                 water.pores.extend(
@@ -375,6 +434,7 @@ fn sequence(
             water.end.push(water.pores.len() as u32);
         }
     }
+    state.truncate(n);
     (steps, state, water)
 }
 
@@ -504,9 +564,16 @@ pub fn invade(network: &Network, options: InvasionOptions) -> Result<Invasion, E
         (true, StopAt::Saturation(_)) => StopAt::All,
         (_, stop) => stop,
     };
-    let (throat_of_rank, adjacency) = ranks(network);
-    let (sequence, mut state, water) = sequence(network, &adjacency, first_stop, options.trapping);
+    let (slots, adjacency) = slots(network);
+    // The shallowest queue that holds the slots (its level loops unroll).
+    let (sequence, mut state, water) = if network.throat_count() < DEPTH_4_RANKS {
+        sequence::<4>(network, &slots, &adjacency, first_stop, options.trapping)
+    } else {
+        sequence::<6>(network, &slots, &adjacency, first_stop, options.trapping)
+    };
     drop(adjacency);
+    let Slots { throat_of_slot, first_of_bucket, .. } = slots;
+    drop(first_of_bucket);
     let mut final_sets = None;
     let mut trapped = Vec::new();
     if options.trapping {
@@ -521,12 +588,12 @@ pub fn invade(network: &Network, options: InvasionOptions) -> Result<Invasion, E
             steps.push(InvasionStep {
                 step: steps.len() + 1,
                 pore: s.pore as usize,
-                throat: throat_of_rank[s.rank as usize] as usize,
+                throat: throat_of_slot[s.slot as usize] as usize,
                 entry_pressure: f64::NAN,
             });
         }
     }
-    drop((sequence, throat_of_rank));
+    drop((sequence, throat_of_slot));
     let total: f64 = network.data().pore_volume.iter().sum();
     let inlet_volume: f64 = network.data().inlet.iter().map(|&p| network.volume(p)).sum();
     if let StopAt::Saturation(target) = options.stop {
@@ -635,51 +702,109 @@ mod tests {
     }
 
     proptest::proptest! {
-        /// The bucket ranking equals a comparison sort on (entry pressure, throat index), for
-        /// spreads from all-equal (one bucket) to many decades, with repeated values.
+        /// Popping the front pops the queued throats in the order of a comparison sort on
+        /// (entry pressure, throat index), for spreads from all-equal (one bucket) to many
+        /// decades, with repeated values, whichever throats are queued; the adjacency lists
+        /// the network's throats by slot.
         #[test]
-        fn ranks_match_a_full_sort(
+        fn front_pops_in_sorted_order(
             exponents in proptest::collection::vec(0u32..40, 1..600),
             decades in 0.0f64..12.0,
             levels in 1u32..200,
+            queued in proptest::collection::vec(proptest::bool::weighted(0.7), 600),
         ) {
             let apertures: Vec<f64> = exponents
                 .iter()
                 .map(|&e| 1e-7 * 10f64.powf(decades * f64::from(e % levels) / f64::from(levels)))
                 .collect();
             let net = chain(&apertures);
-            let (sorted, adjacency) = ranks(&net);
-            let mut expected: Vec<u32> = (0..apertures.len() as u32).collect();
+            let (slots, adjacency) = slots(&net);
+            let m = apertures.len();
+            let mut slot_of = vec![0; m];
+            for (s, &t) in slots.throat_of_slot.iter().enumerate() {
+                slot_of[t as usize] = s;
+            }
+            let mut queue = RankQueue::<4>::new(m + 1);
+            let mut expected: Vec<u32> = (0..m as u32).filter(|&t| queued[t as usize]).collect();
+            for &t in &expected {
+                queue.insert(slot_of[t as usize]);
+            }
             expected.sort_by_key(|&t| (net.entry_pressure(t as usize).to_bits(), t));
-            proptest::prop_assert_eq!(&sorted, &expected);
+            let mut popped = Vec::new();
+            while let Some(s) = slots.pop(&mut queue) {
+                popped.push(slots.throat_of_slot[s]);
+            }
+            proptest::prop_assert_eq!(&popped, &expected);
             for p in 0..net.pore_count() {
-                let ranked: Vec<(u32, u32)> =
-                    adjacency.of(p).iter().map(|&(k, q)| (sorted[k as usize], q)).collect();
-                proptest::prop_assert_eq!(&ranked[..], net.adjacency(p));
+                let listed: Vec<(u32, u32)> = adjacency
+                    .of(p)
+                    .iter()
+                    .filter(|e| e.1 as usize != net.pore_count())
+                    .map(|&(s, q)| (slots.throat_of_slot[s as usize], q))
+                    .collect();
+                proptest::prop_assert_eq!(&listed[..], net.adjacency(p));
             }
         }
     }
 
-    /// The two ranking tasks give the same records and ranks, so the same invasion, on one
-    /// and on two threads.
+    proptest::proptest! {
+        /// A network with a hub pore of degree 12 (so the rows are offset rows, not fixed
+        /// stride) invades in the order of a direct search of all front throats per step,
+        /// with tied entry pressures.
+        #[test]
+        fn offset_rows_follow_the_direct_rule(
+            levels in proptest::collection::vec(1u32..6, 40 + 12),
+            hub_pores in proptest::collection::vec(0usize..25, 12),
+        ) {
+            let mut d = crate::SquareLattice::report(5, 0.5, crate::Injection::Face)
+                .build(1)
+                .unwrap()
+                .data()
+                .clone();
+            d.pore_x.push(10.0);
+            d.pore_y.push(10.0);
+            d.pore_volume.push(d.pore_volume[0]);
+            for &p in &hub_pores {
+                d.throat_pore1.push(25);
+                d.throat_pore2.push(p);
+                d.throat_length.push(d.throat_length[0]);
+                d.throat_aperture.push(0.0);
+            }
+            for (r, &l) in d.throat_aperture.iter_mut().zip(&levels) {
+                *r = 1e-6 * f64::from(l);
+            }
+            let net = Network::new(d).unwrap();
+            let inv = invade(&net, InvasionOptions { trapping: false, stop: StopAt::All }).unwrap();
+            let mut gas: Vec<bool> = (0..net.pore_count()).map(|p| net.is_inlet(p)).collect();
+            let mut expected = Vec::new();
+            loop {
+                let front = (0..net.throat_count())
+                    .filter(|&t| {
+                        let (a, b) = net.throat_pores(t);
+                        gas[a] != gas[b]
+                    })
+                    .min_by_key(|&t| (net.entry_pressure(t).to_bits(), t));
+                let Some(t) = front else { break };
+                let (a, b) = net.throat_pores(t);
+                let pore = if gas[a] { b } else { a };
+                gas[pore] = true;
+                expected.push((pore, t));
+            }
+            let order: Vec<(usize, usize)> = inv.steps.iter().map(|s| (s.pore, s.throat)).collect();
+            proptest::prop_assert_eq!(order, expected);
+        }
+    }
+
+    /// The same invasion on one and on two threads.
     #[test]
     fn same_invasion_on_one_and_two_threads() {
         let net = crate::SquareLattice::report(60, 0.5, crate::Injection::Face).build(7).unwrap();
         let options = InvasionOptions { trapping: true, stop: StopAt::All };
         let on = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-            pool.install(|| {
-                let (order, adjacency) = ranks(&net);
-                (order, adjacency.entries, invade(&net, options).unwrap())
-            })
+            pool.install(|| invade(&net, options).unwrap())
         };
-        let (one, two) = (on(1), on(2));
-        assert!(one.0 == two.0 && one.1 == two.1);
-        assert_eq!(one.2, two.2);
-        assert!(one.0.windows(2).all(|w| {
-            let (a, b) = (net.entry_pressure(w[0] as usize), net.entry_pressure(w[1] as usize));
-            a < b || (a == b && w[0] < w[1])
-        }));
+        assert_eq!(on(1), on(2));
     }
 
     #[test]

@@ -85,7 +85,7 @@ pub struct SinglePhaseFlowSolver<'a> {
     /// The symbolic factorisation (`None` without unknowns).
     symbolic: Option<SymbolicCholesky<usize>>,
     /// The numeric factor's values.
-    factor: Vec<f64>,
+    factor: HugePageValues,
     /// Scratch for the numeric factorisation and the solve.
     work: MemBuffer,
 }
@@ -94,8 +94,42 @@ impl std::fmt::Debug for SinglePhaseFlowSolver<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SinglePhaseFlowSolver")
             .field("unknowns", &self.pores.len())
-            .field("factor_entries", &self.factor.len())
+            .field("factor_entries", &self.factor.len)
             .finish()
+    }
+}
+
+/// Zero-initialised f64 values in an anonymous memory map advised to the kernel's transparent
+/// huge pages (`MADV_HUGEPAGE`; the factor is tens of MB and faer writes all of it once, so 4 kB
+/// pages cost one fault each), or on the heap when the map cannot be made.
+struct HugePageValues {
+    /// The map, when made.
+    map: Option<memmap2::MmapMut>,
+    /// The values otherwise.
+    heap: Vec<f64>,
+    /// Number of values.
+    len: usize,
+}
+
+impl HugePageValues {
+    /// `len` zeros.
+    fn zeroed(len: usize) -> Self {
+        let map = (len > 0).then(|| memmap2::MmapMut::map_anon(len * 8).ok()).flatten();
+        // Advice only (Linux): without huge pages the map is still correct.
+        #[cfg(target_os = "linux")]
+        if let Some(map) = &map {
+            let _ = map.advise(memmap2::Advice::HugePage);
+        }
+        let heap = if map.is_some() { Vec::new() } else { vec![0.0; len] };
+        HugePageValues { map, heap, len }
+    }
+
+    /// The values.
+    fn as_mut_slice(&mut self) -> &mut [f64] {
+        match &mut self.map {
+            Some(map) => bytemuck::cast_slice_mut(&mut map[..self.len * 8]),
+            None => &mut self.heap,
+        }
     }
 }
 
@@ -187,7 +221,7 @@ impl<'a> SinglePhaseFlowSolver<'a> {
             row_idx: Vec::new(),
             values: Vec::new(),
             symbolic: None,
-            factor: Vec::new(),
+            factor: HugePageValues::zeroed(0),
             work: MemBuffer::new(StackReq::EMPTY),
         };
         if m == 0 {
@@ -211,7 +245,7 @@ impl<'a> SinglePhaseFlowSolver<'a> {
                 .or(symbolic.solve_in_place_scratch::<f64>(1, PAR)),
         )
         .map_err(solve_error)?;
-        solver.factor = vec![0.0; symbolic.len_val()];
+        solver.factor = HugePageValues::zeroed(symbolic.len_val());
         solver.symbolic = Some(symbolic);
         Ok(solver)
     }
@@ -320,7 +354,7 @@ impl<'a> SinglePhaseFlowSolver<'a> {
                 SymbolicSparseColMatRef::new_checked(m, m, &self.col_ptr, None, &self.row_idx);
             let llt = symbolic
                 .factorize_numeric_llt::<f64>(
-                    &mut self.factor,
+                    self.factor.as_mut_slice(),
                     SparseColMatRef::new(pattern, &self.values),
                     faer::Side::Upper,
                     Default::default(),
@@ -443,6 +477,20 @@ mod tests {
         direct.solve(0, &diagonal, coupling, &mut rhs).unwrap();
         let worst = flow.pressure.iter().zip(&rhs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(worst < 1e-12 * 2e5, "L = {size}: {worst}");
+    }
+
+    /// The same pressure bits on one and on two rayon threads (supernodal path, L = 200).
+    #[test]
+    fn same_bits_on_one_and_two_threads() {
+        let net = crate::SquareLattice::report(200, 0.5, crate::Injection::Face).build(2).unwrap();
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| single_phase_flow(&net, 1e-3, 1e5, 0.0).unwrap())
+        };
+        let (one, two) = (on(1), on(2));
+        let bits = |f: &SinglePhaseFlow| f.pressure.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&one), bits(&two));
+        assert_eq!(one.flow_rate.to_bits(), two.flow_rate.to_bits());
     }
 
     /// A kept solver gives the one-shot solve's bits, solve after solve with other

@@ -1,47 +1,53 @@
 //! Disjoint sets with union by rank and path halving (near-constant O(α(N)) per operation),
 //! each set carrying whether it touches the outlet.
 
-/// The outlet flag in [`UnionFind::meta`]; the low bits hold the union rank (≤ 32).
-const OUTLET: u8 = 0x80;
+/// A link word is a root's when this bit is set; otherwise it is the parent's index.
+const ROOT: u32 = 1 << 31;
 
-/// Disjoint sets over `0..n`.
+/// In a root's word: the set touches the outlet. The low byte holds the union rank (≤ 32).
+const OUTLET: u32 = 1 << 30;
+
+/// The union rank in a root's word.
+const RANK: u32 = 0xff;
+
+/// Disjoint sets over `0..n` (n < 2³⁰): one word per element, its parent's index or, for a
+/// root, [`ROOT`] with the outlet flag and the union rank, so a find and a join read one
+/// array.
 #[derive(Clone)]
 pub(crate) struct UnionFind {
-    parent: Vec<u32>,
-    /// Per root: union rank in the low bits, [`OUTLET`] if the set touches the outlet.
-    meta: Vec<u8>,
+    link: Vec<u32>,
 }
 
 impl UnionFind {
     /// `n` singleton sets; set `p` touches the outlet when `outlet(p)`.
     pub(crate) fn new(n: usize, outlet: impl Fn(usize) -> bool) -> Self {
-        UnionFind {
-            parent: (0..n as u32).collect(),
-            meta: (0..n).map(|p| if outlet(p) { OUTLET } else { 0 }).collect(),
-        }
+        UnionFind { link: (0..n).map(|p| if outlet(p) { ROOT | OUTLET } else { ROOT }).collect() }
     }
 
     /// `n` singleton sets; the sets of the pores in `outlets` touch the outlet.
     pub(crate) fn with_outlets(n: usize, outlets: &[usize]) -> Self {
-        let mut meta = vec![0; n];
+        let mut link = vec![ROOT; n];
         for &p in outlets {
-            meta[p] = OUTLET;
+            link[p] = ROOT | OUTLET;
         }
-        UnionFind { parent: (0..n as u32).collect(), meta }
+        UnionFind { link }
     }
 
-    /// The representative of `p`'s set.
+    /// The representative of `p`'s set (path halving).
     #[inline]
     pub(crate) fn find(&mut self, p: usize) -> usize {
-        let mut p = p as u32;
+        let mut p = p;
         loop {
-            let up = self.parent[p as usize];
-            if up == p {
-                return p as usize;
+            let up = self.link[p];
+            if up & ROOT != 0 {
+                return p;
             }
-            let grand = self.parent[up as usize];
-            self.parent[p as usize] = grand;
-            p = grand;
+            let grand = self.link[up as usize];
+            if grand & ROOT != 0 {
+                return up as usize;
+            }
+            self.link[p] = grand;
+            p = grand as usize;
         }
     }
 
@@ -51,33 +57,33 @@ impl UnionFind {
         self.join(ra, b);
     }
 
-    /// Merges the set whose representative is `root` with the set of `b`; returns the
-    /// representative of the merged set.
+    /// Merges the set whose representative is `root` with the set of `b` (union by rank);
+    /// returns the representative of the merged set.
     #[inline]
     pub(crate) fn join(&mut self, root: usize, b: usize) -> usize {
         let (mut ra, mut rb) = (root, self.find(b));
         if ra == rb {
             return ra;
         }
-        let (ma, mb) = (self.meta[ra], self.meta[rb]);
-        if ma & !OUTLET < mb & !OUTLET {
+        let (ma, mb) = (self.link[ra], self.link[rb]);
+        if ma & RANK < mb & RANK {
             std::mem::swap(&mut ra, &mut rb);
         }
-        self.parent[rb] = ra as u32;
-        let rank = (ma & !OUTLET).max(mb & !OUTLET) + u8::from(ma & !OUTLET == mb & !OUTLET);
-        self.meta[ra] = rank | ((ma | mb) & OUTLET);
+        self.link[rb] = ra as u32;
+        let rank = (ma & RANK).max(mb & RANK) + u32::from(ma & RANK == mb & RANK);
+        self.link[ra] = ROOT | rank | ((ma | mb) & OUTLET);
         ra
     }
 
     /// Whether the set whose representative is `root` touches the outlet.
     pub(crate) fn root_touches_outlet(&self, root: usize) -> bool {
-        self.meta[root] & OUTLET != 0
+        self.link[root] & OUTLET != 0
     }
 
     /// Whether `p`'s set touches the outlet.
     pub(crate) fn touches_outlet(&mut self, p: usize) -> bool {
         let r = self.find(p);
-        self.meta[r] & OUTLET != 0
+        self.link[r] & OUTLET != 0
     }
 }
 
@@ -110,6 +116,6 @@ mod tests {
         }
         assert!((0..n).all(|p| uf.touches_outlet(p)));
         let root = uf.find(n - 1);
-        assert!(uf.meta[root] & !OUTLET <= 12);
+        assert!(uf.link[root] & RANK <= 12);
     }
 }
