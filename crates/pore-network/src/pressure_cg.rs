@@ -133,7 +133,7 @@ impl ConjugateGradient {
     }
 
     /// y = A x; returns x·y.
-    fn multiply(&self, diagonal: &[f64], x: &[f64], y: &mut [f64]) -> f64 {
+    pub(crate) fn multiply(&self, diagonal: &[f64], x: &[f64], y: &mut [f64]) -> f64 {
         let mut dot = 0.0;
         for (i, yi) in y.iter_mut().enumerate() {
             let (entries, _) = self.row(i);

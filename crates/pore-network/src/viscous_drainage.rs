@@ -611,16 +611,23 @@ pub fn drain(
                 }
                 // The arrival model of this step: f = b − K u(t) and the short-step direction
                 // (`delta` holds K u(t) first).
-                let apply_k = |x: &[f64], kx: &mut [f64]| {
-                    for i in 0..n {
-                        kx[i] = if unknown(i) { base_d[i] * x[i] } else { 0.0 };
+                // K x: the CG's matrix with base_d as diagonal (0 on the known rows, which
+                // have no couplings), or throat by throat for the direct solver.
+                let apply_k = |x: &[f64], kx: &mut [f64]| match &*solver {
+                    ImplicitSolver::Iterative(cg) => {
+                        cg.multiply(&base_d, x, kx);
                     }
-                    for t in 0..m {
-                        let c = coupling(t);
-                        if c != 0.0 {
-                            let (a, b) = network.throat_pores(t);
-                            kx[a] -= c * x[b];
-                            kx[b] -= c * x[a];
+                    ImplicitSolver::Direct(_) => {
+                        for i in 0..n {
+                            kx[i] = if unknown(i) { base_d[i] * x[i] } else { 0.0 };
+                        }
+                        for t in 0..m {
+                            let c = coupling(t);
+                            if c != 0.0 {
+                                let (a, b) = network.throat_pores(t);
+                                kx[a] -= c * x[b];
+                                kx[b] -= c * x[a];
+                            }
                         }
                     }
                 };
