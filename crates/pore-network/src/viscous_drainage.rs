@@ -644,6 +644,17 @@ pub fn drain(
                     PressureScheme::Implicit { max_step } => max_step.min(idle),
                     PressureScheme::Explicit { .. } => dt,
                 };
+                // φ(Δt) = max over the moving menisci of the throat fraction swept in Δt,
+                // θ g (p_g − p_i) Δt/(A ℓ), with u = p − p0 of the free pores from `u`.
+                let swept_fraction = |dt: f64, u: &dyn Fn(usize) -> f64| {
+                    active
+                        .iter()
+                        .map(|&(t, i, g)| {
+                            let u = if fixed[i] { 0.0 } else { u(i) };
+                            theta * g * (p_gas - p0 - u) * dt / (network.area(t) * ell[t])
+                        })
+                        .fold(0.0f64, f64::max)
+                };
                 let (mut previous, mut below, mut above): (Option<(f64, f64)>, _, _) =
                     (None, None::<(f64, f64)>, None::<(f64, f64)>);
                 let mut searches = 0;
@@ -734,13 +745,7 @@ pub fn drain(
                         tight = true;
                         continue;
                     }
-                    let phi = active
-                        .iter()
-                        .map(|&(t, i, g)| {
-                            let u = if fixed[i] { 0.0 } else { solution[i] };
-                            theta * g * (p_gas - p0 - u) * dt / (network.area(t) * ell[t])
-                        })
-                        .fold(0.0f64, f64::max);
+                    let phi = swept_fraction(dt, &|i| solution[i]);
                     let (x, y) = (dt.ln(), phi.ln());
                     // Every way out of the search keeps this solve: refine it first.
                     let given_up = searches >= MAX_ARRIVAL_SEARCHES || !y.is_finite();
@@ -806,15 +811,7 @@ pub fn drain(
                     let model_y = |x: f64| {
                         let dt = x.exp();
                         let c = model.coefficients(1.0 / dt)?;
-                        let phi = active
-                            .iter()
-                            .map(|&(t, i, g)| {
-                                let u =
-                                    if fixed[i] { 0.0 } else { old[i] - p0 + model.change(&c, i) };
-                                theta * g * (p_gas - p0 - u) * dt / (network.area(t) * ell[t])
-                            })
-                            .fold(0.0f64, f64::max);
-                        Some(phi.ln())
+                        Some(swept_fraction(dt, &|i| old[i] - p0 + model.change(&c, i)).ln())
                     };
                     // The model's trials must gain at least MODEL_GAIN each, or the step's
                     // search goes on without it (a model built on loose solves can settle on a
