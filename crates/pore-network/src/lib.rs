@@ -26,6 +26,7 @@
 mod arrival_model;
 mod error;
 mod fractal_dimension;
+mod huge_pages;
 mod implicit_pressure;
 mod invasion_output;
 mod invasion_percolation;
@@ -37,6 +38,7 @@ mod phase_diagram;
 mod pressure_cg;
 mod rank_queue;
 mod single_phase_flow;
+mod split_cholesky;
 mod square_lattice;
 mod union_find;
 mod verify_cases;

@@ -24,8 +24,29 @@ pub(crate) struct Graph<'a> {
     pub(crate) neighbours: &'a [u32],
 }
 
-/// The elimination order: `order[k]` is the node eliminated k-th.
-pub(crate) fn nested_dissection(graph: &Graph) -> Vec<u32> {
+/// The top-level split of a [`nested_dissection`] order: the order lists the `low` nodes of
+/// the lower half, then the `high` nodes of the upper half, then the `separator`'s, and no
+/// node of one half neighbours a node of the other.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct TopSplit {
+    /// Nodes of the lower half (first in the order).
+    pub(crate) low: usize,
+    /// Nodes of the upper half (next).
+    pub(crate) high: usize,
+    /// Nodes of the top separator (last).
+    pub(crate) separator: usize,
+}
+
+/// A nested-dissection elimination order.
+pub(crate) struct Dissection {
+    /// `order[k]` is the node eliminated k-th.
+    pub(crate) order: Vec<u32>,
+    /// The top-level split (`None` when the graph is a single leaf set).
+    pub(crate) top: Option<TopSplit>,
+}
+
+/// The elimination order of `graph`.
+pub(crate) fn nested_dissection(graph: &Graph) -> Dissection {
     let n = graph.x.len();
     let mut nodes: Vec<u32> = (0..n as u32).collect();
     let mut order = Vec::with_capacity(n);
@@ -36,9 +57,11 @@ pub(crate) fn nested_dissection(graph: &Graph) -> Vec<u32> {
         c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
     };
     let (bx, by) = (bounds(graph.x), bounds(graph.y));
-    let mut work = Work { graph, label: &mut label, splits: &mut splits, order: &mut order };
+    let mut work =
+        Work { graph, label: &mut label, splits: &mut splits, order: &mut order, top: None };
     work.dissect(&mut nodes, [bx.0, bx.1, by.0, by.1]);
-    order
+    let top = work.top;
+    Dissection { order, top }
 }
 
 /// The state of one ordering.
@@ -47,6 +70,8 @@ struct Work<'g, 'a> {
     label: &'g mut [u64],
     splits: &'g mut u64,
     order: &'g mut Vec<u32>,
+    /// The first (top-level) split, once made.
+    top: Option<TopSplit>,
 }
 
 impl Work<'_, '_> {
@@ -103,6 +128,10 @@ impl Work<'_, '_> {
             }
         }
         let (inner, separator) = low.split_at_mut(kept);
+        if *self.splits == 1 {
+            self.top =
+                Some(TopSplit { low: inner.len(), high: high.len(), separator: separator.len() });
+        }
         self.dissect(inner, low_box);
         self.dissect(high, high_box);
         self.order.extend_from_slice(separator);
@@ -137,8 +166,10 @@ mod tests {
     fn the_order_is_a_permutation_and_the_last_separator_is_a_lattice_line() {
         let size = 40;
         let (x, y, start, neighbours) = lattice(size);
-        let order =
+        let Dissection { order, top } =
             nested_dissection(&Graph { x: &x, y: &y, start: &start, neighbours: &neighbours });
+        let top = top.unwrap();
+        assert_eq!((top.low, top.high, top.separator), (19 * size, 20 * size, size));
         let mut seen = vec![false; size * size];
         for &i in &order {
             assert!(!seen[i as usize]);

@@ -2,18 +2,15 @@
 //! g = π r⁴ / (8 μ ℓ) (Poiseuille, = A k/(μ ℓ) with A = πr², k = r²/8), pressures fixed on the
 //! inlet and outlet sets, solved for the free pores only with faer's sparse Cholesky in a
 //! geometric nested-dissection order (`nested_dissection.rs`, in place of faer's default
-//! approximate minimum degree); gives the network's flow rate and permeability. A kept
+//! approximate minimum degree), large systems split at the top separator into two halves
+//! factorised at once (`split_cholesky.rs`); gives the network's flow rate and permeability. A kept
 //! [`SinglePhaseFlowSolver`] solves the same network again without redoing the ordering, the
 //! symbolic factorisation or the buffers.
 
-use crate::nested_dissection::{Graph, nested_dissection};
+use crate::nested_dissection::{Dissection, Graph, nested_dissection};
+use crate::split_cholesky::SplitCholesky;
 use crate::union_find::UnionFind;
 use crate::{Error, Network};
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::cholesky::{
-    SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
-};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use seep_core::{Allowed, require};
 
 /// The solution of [`single_phase_flow`].
@@ -76,66 +73,30 @@ pub struct SinglePhaseFlowSolver<'a> {
     order: Vec<u32>,
     /// Per unknown: its place in `order`.
     position: Vec<u32>,
-    /// Column offsets of the upper triangle in the elimination order (CSC).
-    col_ptr: Vec<usize>,
-    /// Row indices of the upper triangle (sorted within each column, parallel throats merged).
-    row_idx: Vec<usize>,
-    /// Values of the upper triangle, per solve.
+    /// Values of the upper triangle in the elimination order (CSC, rows sorted within each
+    /// column, parallel throats merged), per solve.
     values: Vec<f64>,
-    /// The symbolic factorisation (`None` without unknowns).
-    symbolic: Option<SymbolicCholesky<usize>>,
-    /// The numeric factor's values.
-    factor: HugePageValues,
-    /// Scratch for the numeric factorisation and the solve.
-    work: MemBuffer,
+    /// The factorisation, split at the top separator when large (`None` without unknowns).
+    cholesky: Option<SplitCholesky>,
 }
 
 impl std::fmt::Debug for SinglePhaseFlowSolver<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SinglePhaseFlowSolver")
             .field("unknowns", &self.pores.len())
-            .field("factor_entries", &self.factor.len)
+            .field("factor_entries", &self.cholesky.as_ref().map_or(0, |c| c.factor_entries()))
             .finish()
     }
 }
 
-/// Zero-initialised f64 values in an anonymous memory map advised to the kernel's transparent
-/// huge pages (`MADV_HUGEPAGE`; the factor is tens of MB and faer writes all of it once, so 4 kB
-/// pages cost one fault each), or on the heap when the map cannot be made.
-struct HugePageValues {
-    /// The map, when made.
-    map: Option<memmap2::MmapMut>,
-    /// The values otherwise.
-    heap: Vec<f64>,
-    /// Number of values.
-    len: usize,
-}
-
-impl HugePageValues {
-    /// `len` zeros.
-    fn zeroed(len: usize) -> Self {
-        let map = (len > 0).then(|| memmap2::MmapMut::map_anon(len * 8).ok()).flatten();
-        // Advice only (Linux): without huge pages the map is still correct.
-        #[cfg(target_os = "linux")]
-        if let Some(map) = &map {
-            let _ = map.advise(memmap2::Advice::HugePage);
-        }
-        let heap = if map.is_some() { Vec::new() } else { vec![0.0; len] };
-        HugePageValues { map, heap, len }
-    }
-
-    /// The values.
-    fn as_mut_slice(&mut self) -> &mut [f64] {
-        match &mut self.map {
-            Some(map) => bytemuck::cast_slice_mut(&mut map[..self.len * 8]),
-            None => &mut self.heap,
-        }
-    }
-}
-
-/// faer's error as this crate's.
-fn solve_error(e: impl std::fmt::Debug) -> Error {
-    Error::LinearSolve { step: 0, reason: format!("{e:?}") }
+/// Assembled columns of the upper triangle (see `SinglePhaseFlowSolver::assemble_columns`).
+struct Columns {
+    /// The values, column after column.
+    values: Vec<f64>,
+    /// Their row indices (empty unless asked for).
+    rows: Vec<usize>,
+    /// The end of each column in `values`.
+    ends: Vec<usize>,
 }
 
 /// The Poiseuille conductance g = A k/(μ ℓ) = π r⁴/(8 μ ℓ) of every throat (A = πr², k = r²/8,
@@ -161,7 +122,7 @@ impl<'a> SinglePhaseFlowSolver<'a> {
     fn build(
         network: &'a Network,
         g: &[f64],
-        boundary: impl Fn(usize) -> f64,
+        boundary: impl Fn(usize) -> f64 + Sync,
         b: &mut Vec<f64>,
     ) -> Result<Self, Error> {
         if network.data().outlet.is_empty() {
@@ -203,7 +164,7 @@ impl<'a> SinglePhaseFlowSolver<'a> {
             }
             start.push(neighbours.len());
         }
-        let order =
+        let Dissection { order, top } =
             nested_dissection(&Graph { x: &x, y: &y, start: &start, neighbours: &neighbours });
         drop((x, y, start, neighbours));
         let mut position = vec![0u32; m];
@@ -217,61 +178,68 @@ impl<'a> SinglePhaseFlowSolver<'a> {
             index,
             order,
             position,
-            col_ptr: Vec::with_capacity(m + 1),
-            row_idx: Vec::new(),
             values: Vec::new(),
-            symbolic: None,
-            factor: HugePageValues::zeroed(0),
-            work: MemBuffer::new(StackReq::EMPTY),
+            cholesky: None,
         };
         if m == 0 {
             return Ok(solver);
         }
-        solver.assemble(g, boundary, b, true);
-        let pattern =
-            SymbolicSparseColMatRef::new_checked(m, m, &solver.col_ptr, None, &solver.row_idx);
-        // faer's symbolic step reads the upper triangle as given (`SymmetricOrdering::Identity`:
-        // the upper triangle is its working form, no permuted copy).
-        let symbolic = factorize_symbolic_cholesky(
-            pattern,
-            faer::Side::Upper,
-            SymmetricOrdering::Identity,
-            Default::default(),
-        )
-        .map_err(solve_error)?;
-        solver.work = MemBuffer::try_new(
-            symbolic
-                .factorize_numeric_llt_scratch::<f64>(PAR, Default::default())
-                .or(symbolic.solve_in_place_scratch::<f64>(1, PAR)),
-        )
-        .map_err(solve_error)?;
-        solver.factor = HugePageValues::zeroed(symbolic.len_val());
-        solver.symbolic = Some(symbolic);
+        let (mut col_ptr, mut row_idx) = (Vec::with_capacity(m + 1), Vec::new());
+        solver.assemble(g, boundary, b, Some((&mut col_ptr, &mut row_idx)));
+        solver.cholesky = Some(SplitCholesky::new(col_ptr, row_idx, top)?);
         Ok(solver)
     }
 
     /// Assembles the values of the upper triangle in the elimination order for conductances
-    /// `g` (and, when `pattern`, its row indices and column offsets), and the right-hand side
-    /// Σ_{fixed j} g_ij p_j with `boundary(j)` the pressure of fixed pore j, into `b`.
+    /// `g` (and, given `pattern`, its column offsets and row indices), and the right-hand side
+    /// Σ_{fixed j} g_ij p_j with `boundary(j)` the pressure of fixed pore j, into `b`. The two
+    /// halves of the columns are assembled on two rayon tasks (the same bits on any number of
+    /// threads: each column's arithmetic is the same).
     fn assemble(
         &mut self,
         g: &[f64],
-        boundary: impl Fn(usize) -> f64,
+        boundary: impl Fn(usize) -> f64 + Sync,
         b: &mut Vec<f64>,
-        pattern: bool,
+        pattern: Option<(&mut Vec<usize>, &mut Vec<usize>)>,
     ) {
-        let network = self.network;
         let m = self.pores.len();
         b.clear();
         b.resize(m, 0.0);
+        let (b_low, b_high) = b.split_at_mut(m / 2);
+        let rows = pattern.is_some();
+        let (low, high) = rayon::join(
+            || self.assemble_columns(0, g, &boundary, b_low, rows),
+            || self.assemble_columns(m / 2, g, &boundary, b_high, rows),
+        );
         self.values.clear();
-        if pattern {
-            self.col_ptr.clear();
-            self.row_idx.clear();
-            self.col_ptr.push(0);
+        self.values.extend_from_slice(&low.values);
+        self.values.extend_from_slice(&high.values);
+        if let Some((col_ptr, row_idx)) = pattern {
+            col_ptr.clear();
+            col_ptr.push(0);
+            col_ptr.extend_from_slice(&low.ends);
+            col_ptr.extend(high.ends.iter().map(|&e| e + low.values.len()));
+            row_idx.clear();
+            row_idx.extend_from_slice(&low.rows);
+            row_idx.extend_from_slice(&high.rows);
         }
+    }
+
+    /// The upper triangle's columns `first..first + b.len()` (elimination order) and their
+    /// right-hand side in `b`; the row indices only when `rows`.
+    fn assemble_columns(
+        &self,
+        first: usize,
+        g: &[f64],
+        boundary: &impl Fn(usize) -> f64,
+        b: &mut [f64],
+        rows: bool,
+    ) -> Columns {
+        let network = self.network;
+        let mut out = Columns { values: Vec::new(), rows: Vec::new(), ends: Vec::new() };
         let mut column: Vec<(usize, f64)> = Vec::new();
-        for (k, &c) in self.order.iter().enumerate() {
+        for (offset, &c) in self.order[first..first + b.len()].iter().enumerate() {
+            let k = first + offset;
             let i = self.pores[c as usize];
             column.clear();
             let mut diagonal = 0.0;
@@ -284,26 +252,25 @@ impl<'a> SinglePhaseFlowSolver<'a> {
                         column.push((r, -gt));
                     }
                 } else if !self.floating[j] {
-                    b[k] += gt * boundary(j);
+                    b[offset] += gt * boundary(j);
                 }
             }
             column.push((k, diagonal));
             column.sort_unstable_by_key(|e| e.0);
             for (e, &(r, v)) in column.iter().enumerate() {
-                match self.values.last_mut() {
+                match out.values.last_mut() {
                     Some(last) if e > 0 && column[e - 1].0 == r => *last += v,
                     _ => {
-                        if pattern {
-                            self.row_idx.push(r);
+                        if rows {
+                            out.rows.push(r);
                         }
-                        self.values.push(v);
+                        out.values.push(v);
                     }
                 }
             }
-            if pattern {
-                self.col_ptr.push(self.row_idx.len());
-            }
+            out.ends.push(out.values.len());
         }
+        out
     }
 
     /// Solves Σ_j g_ij (p_j − p_i) = 0 in every free pore, p = `inlet_pressure` on the inlet
@@ -320,7 +287,7 @@ impl<'a> SinglePhaseFlowSolver<'a> {
         let network = self.network;
         let g = conductances(network, mu);
         let mut b = Vec::new();
-        self.assemble(&g, |i| if network.is_inlet(i) { p_in } else { p_out }, &mut b, false);
+        self.assemble(&g, |i| if network.is_inlet(i) { p_in } else { p_out }, &mut b, None);
         self.finish(&g, b, p_in, p_out)
     }
 
@@ -348,27 +315,8 @@ impl<'a> SinglePhaseFlowSolver<'a> {
                 }
             })
             .collect();
-        if let Some(symbolic) = &self.symbolic {
-            let m = self.pores.len();
-            let pattern =
-                SymbolicSparseColMatRef::new_checked(m, m, &self.col_ptr, None, &self.row_idx);
-            let llt = symbolic
-                .factorize_numeric_llt::<f64>(
-                    self.factor.as_mut_slice(),
-                    SparseColMatRef::new(pattern, &self.values),
-                    faer::Side::Upper,
-                    Default::default(),
-                    PAR,
-                    MemStack::new(&mut self.work),
-                    Default::default(),
-                )
-                .map_err(solve_error)?;
-            llt.solve_in_place_with_conj(
-                faer::Conj::No,
-                faer::MatMut::from_column_major_slice_mut(&mut b, m, 1),
-                PAR,
-                MemStack::new(&mut self.work),
-            );
+        if let Some(cholesky) = &mut self.cholesky {
+            cholesky.factorize_and_solve(&self.values, &mut b)?;
             for (&c, &v) in self.order.iter().zip(&b) {
                 pressure[self.pores[c as usize]] = v;
             }
@@ -392,10 +340,6 @@ impl<'a> SinglePhaseFlowSolver<'a> {
         })
     }
 }
-
-/// Single-threaded: on the shared 2-core machine the rayon-parallel factorisation ran slower
-/// (L = 400), and `Par::rayon(0)` gives different bits on 1 and 2 threads.
-const PAR: faer::Par = faer::Par::Seq;
 
 /// Solves Σ_j g_ij (p_j − p_i) = 0 in every free pore, p = `inlet_pressure` on the inlet set
 /// and `outlet_pressure` on the outlet set: a [`SinglePhaseFlowSolver`] built with this
