@@ -99,6 +99,7 @@ pub fn run_drainage_scene(scene: &Scene, dir: &Path) -> Result<Outputs, SceneErr
         ("box_dimension".to_string(), features.box_dimension.dimension),
         ("trapped_fraction".to_string(), features.trapped_fraction),
         ("ip_trapped_fraction".to_string(), ip_trapped),
+        ("front_roughness".to_string(), features.front_roughness),
         (
             "pattern_is_viscous_fingering".to_string(),
             f64::from(u8::from(regime == pore_network::Regime::ViscousFingering)),

@@ -44,12 +44,12 @@ fn run(args: &[String]) -> Result<String, String> {
     let indices: Vec<usize> = (0..points.len()).filter(|k| k % shards == shard).collect();
     let results = run_phase_diagram(size, &points, shard, shards).map_err(|e| e.to_string())?;
     let mut csv = String::from(
-        "point,disorder,modified_capillary_number,capillary_number,seed,regime,trapped_fraction,ip_trapped_fraction,box_dimension,sandbox_dimension,invaded_fraction,seconds\n",
+        "point,disorder,modified_capillary_number,capillary_number,seed,regime,trapped_fraction,ip_trapped_fraction,box_dimension,sandbox_dimension,invaded_fraction,front_roughness,seconds\n",
     );
     for (k, r) in indices.iter().zip(&results) {
         let _ = writeln!(
             csv,
-            "{k},{:?},{:?},{:?},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            "{k},{:?},{:?},{:?},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
             r.point.disorder,
             r.point.modified_capillary_number,
             r.capillary_number,
@@ -60,6 +60,7 @@ fn run(args: &[String]) -> Result<String, String> {
             r.features.box_dimension.dimension,
             r.features.sandbox_dimension.as_ref().map_or(f64::NAN, |f| f.dimension),
             r.features.invaded_fraction,
+            r.features.front_roughness,
             r.seconds
         );
     }

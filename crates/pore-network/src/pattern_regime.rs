@@ -6,7 +6,8 @@
 //! much water, relative to its size, as IP does. Thin viscous fingers trap little water; fat
 //! capillary fingers coalesce and trap much (L590–594). The box-counting dimension is reported
 //! alongside, but at the sizes affordable here it is dominated by finite-size effects, as the
-//! report warns (L620), so it does not vote.
+//! report warns (L620), so it does not vote; nor does the front roughness, reported for the
+//! same reason (see `docs/pore-network.md`).
 
 use crate::union_find::UnionFind;
 use crate::{Error, FractalFit, Network, box_counting_dimension, box_sizes, sandbox_dimension};
@@ -35,6 +36,11 @@ pub struct PatternFeatures {
     pub trapped_fraction: f64,
     /// Invaded pores over all pores [-].
     pub invaded_fraction: f64,
+    /// Roughness of the active front: σ_r/⟨r⟩ of the distances r from the centroid of the inlet
+    /// pores to the front's pores (gas pores next to water that still reaches the outlet) [-].
+    /// 0 for a circle about a point inlet; fingers spread the front over all radii. 0 when
+    /// there is no front.
+    pub front_roughness: f64,
 }
 
 /// The share of the IP trapped fraction at which the classifier switches [-].
@@ -61,6 +67,7 @@ pub fn pattern_features(
         }
     }
     let trapped = (0..n).filter(|&p| !gas[p] && !uf.touches_outlet(p)).count();
+    let front_roughness = front_roughness(network, gas, &mut uf);
     let invaded = gas.iter().filter(|&&g| g).count();
     let half_widths = box_sizes(4, size / 16);
     let sandbox = if half_widths.len() >= 4 {
@@ -73,7 +80,32 @@ pub fn pattern_features(
         sandbox_dimension: sandbox,
         trapped_fraction: trapped as f64 / (invaded + trapped).max(1) as f64,
         invaded_fraction: invaded as f64 / n as f64,
+        front_roughness,
     })
+}
+
+/// σ_r/⟨r⟩ of the distances from the inlet centroid to the gas pores that neighbour a water
+/// pore of an outlet-connected set of `water_sets` (0 without such pores).
+fn front_roughness(network: &Network, gas: &[bool], water_sets: &mut UnionFind) -> f64 {
+    let d = network.data();
+    let inlets = d.inlet.len() as f64;
+    let centre = (
+        d.inlet.iter().map(|&p| d.pore_x[p]).sum::<f64>() / inlets,
+        d.inlet.iter().map(|&p| d.pore_y[p]).sum::<f64>() / inlets,
+    );
+    let radii: Vec<f64> = (0..gas.len())
+        .filter(|&p| {
+            gas[p] && network.neighbours(p).any(|(_, q)| !gas[q] && water_sets.touches_outlet(q))
+        })
+        .map(|p| (d.pore_x[p] - centre.0).hypot(d.pore_y[p] - centre.1))
+        .collect();
+    if radii.is_empty() {
+        return 0.0;
+    }
+    let count = radii.len() as f64;
+    let mean = radii.iter().sum::<f64>() / count;
+    let variance = radii.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / count;
+    if mean > 0.0 { variance.sqrt() / mean } else { 0.0 }
 }
 
 /// CF when the pattern's trapped fraction is at least [`CF_TRAPPING_SHARE`] of
@@ -110,6 +142,26 @@ mod tests {
         assert!(thin.trapped_fraction.abs() < 1e-15);
         assert_eq!(classify(&thin, ip.trapped_fraction), Regime::ViscousFingering);
         assert!(thin.box_dimension.dimension < 1.2, "{:?}", thin.box_dimension);
+        // A straight finger from the centre: front radii 0, 1, …, 20 spacings (all 21 pores
+        // touch water), σ/⟨r⟩ = √(770/21)/10 ≈ 0.606.
+        let expected =
+            (((0..=20).map(|r| (r as f64 - 10.0).powi(2)).sum::<f64>()) / 21.0).sqrt() / 10.0;
+        assert!((thin.front_roughness - expected).abs() < 1e-12, "{}", thin.front_roughness);
+        assert!(ip.front_roughness > 0.05 && ip.front_roughness < thin.front_roughness);
+    }
+
+    /// A disc of gas about the centre pore has a front at nearly one radius: roughness far
+    /// below a finger's.
+    #[test]
+    fn a_disc_has_a_smooth_front() {
+        let size = 61;
+        let net = SquareLattice::report(size, 0.3, Injection::Centre).build(1).unwrap();
+        let c = 30.0;
+        let disc: Vec<bool> = (0..size * size)
+            .map(|p| ((p % size) as f64 - c).hypot((p / size) as f64 - c) <= 20.0)
+            .collect();
+        let f = pattern_features(&net, &disc, size).unwrap();
+        assert!(f.front_roughness < 0.03, "{}", f.front_roughness);
     }
 
     /// Regression (review): with an IP reference that traps nothing, `trapped ≥ ½ · 0` held for

@@ -318,6 +318,24 @@ pub(crate) fn phase_transition(mode: Mode) -> Result<Outcome, String> {
         sandbox_mean(Regime::CapillaryFingering),
         sandbox_mean(Regime::ViscousFingering)
     ));
+    // Front roughness σ_r/⟨r⟩ per regime (reported, does not vote).
+    let roughness = |regime: Regime| {
+        let values: Vec<f64> = results
+            .iter()
+            .filter(|r| r.regime == regime)
+            .map(|r| r.features.front_roughness)
+            .collect();
+        let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        format!("{mean:.3} ({lo:.3}–{hi:.3}, {} runs)", values.len())
+    };
+    rows.push(format!(
+        "front roughness σ_r/⟨r⟩: CF {}, VF {}",
+        roughness(Regime::CapillaryFingering),
+        roughness(Regime::ViscousFingering)
+    ));
     Ok(Outcome::new(
         "decades by which the CF→VF switch falls outside Ca* ∈ [0.1, 10] [-]",
         1.0,
