@@ -84,7 +84,7 @@ impl std::fmt::Debug for SinglePhaseFlowSolver<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SinglePhaseFlowSolver")
             .field("unknowns", &self.pores.len())
-            .field("factor_entries", &self.cholesky.as_ref().map_or(0, |c| c.factor_entries()))
+            .field("held_values", &self.cholesky.as_ref().map_or(0, |c| c.held_values()))
             .finish()
     }
 }
@@ -376,8 +376,8 @@ mod tests {
 
     /// The nested-dissection solve equals the minimum-degree-ordered Cholesky solve on the full
     /// pattern (the drainage solver) to round-off, on disordered lattices with parallel throats:
-    /// L = 37, which faer factorises simplicially, and L = 200, which it factorises by
-    /// supernodes (the two paths read the assembled triangle differently).
+    /// L = 37, which faer factorises whole and simplicially, and L = 200, which is split at its
+    /// top separator (each half factorised by supernodes).
     #[test]
     fn nested_dissection_solve_equals_the_minimum_degree_solve() {
         for size in [37, 200] {
@@ -423,7 +423,8 @@ mod tests {
         assert!(worst < 1e-12 * 2e5, "L = {size}: {worst}");
     }
 
-    /// The same pressure bits on one and on two rayon threads (supernodal path, L = 200).
+    /// The same pressure bits on one and on two rayon threads (split path, L = 200; the split
+    /// module's own test covers a separator of 1,000).
     #[test]
     fn same_bits_on_one_and_two_threads() {
         let net = crate::SquareLattice::report(200, 0.5, crate::Injection::Face).build(2).unwrap();
@@ -441,30 +442,36 @@ mod tests {
     /// viscosities and pressures (its buffers are reused), also with a floating pore.
     #[test]
     fn a_reused_solver_repeats_the_one_shot_bits() {
-        let net = crate::SquareLattice::report(30, 0.6, crate::Injection::Face).build(5).unwrap();
-        let mut d = net.data().clone();
-        // Two pores joined only to each other, off the lattice: floating (NaN).
-        d.pore_x.extend([100.0, 101.0]);
-        d.pore_y.extend([100.0, 100.0]);
-        d.pore_volume.extend([1e-18, 1e-18]);
-        d.throat_pore1.push(900);
-        d.throat_pore2.push(901);
-        d.throat_aperture.push(1e-7);
-        d.throat_length.push(1e-6);
-        let net = Network::new(d).unwrap();
-        let mut solver = SinglePhaseFlowSolver::new(&net).unwrap();
-        for (mu, p_in, p_out) in [(1e-3, 2e5, 1e5), (3e-3, 1e5, 0.0), (1e-3, 2e5, 1e5)] {
-            let kept = solver.solve(mu, p_in, p_out).unwrap();
-            let fresh = single_phase_flow(&net, mu, p_in, p_out).unwrap();
-            assert!(kept.pressure[900].is_nan() && kept.pressure[901].is_nan());
-            let bits =
-                |f: &SinglePhaseFlow| f.pressure.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&kept), bits(&fresh));
-            assert_eq!(kept.flow_rate.to_bits(), fresh.flow_rate.to_bits());
+        // L = 30 is factorised whole, L = 92 (8,280 unknowns) split at its top separator.
+        for size in [30, 92] {
+            let net =
+                crate::SquareLattice::report(size, 0.6, crate::Injection::Face).build(5).unwrap();
+            let mut d = net.data().clone();
+            // Two pores joined only to each other, off the lattice: floating (NaN).
+            let n = size * size;
+            d.pore_x.extend([100.0, 101.0]);
+            d.pore_y.extend([100.0, 100.0]);
+            d.pore_volume.extend([1e-18, 1e-18]);
+            d.throat_pore1.push(n);
+            d.throat_pore2.push(n + 1);
+            d.throat_aperture.push(1e-7);
+            d.throat_length.push(1e-6);
+            let net = Network::new(d).unwrap();
+            let mut solver = SinglePhaseFlowSolver::new(&net).unwrap();
+            for (mu, p_in, p_out) in [(1e-3, 2e5, 1e5), (3e-3, 1e5, 0.0), (1e-3, 2e5, 1e5)] {
+                let kept = solver.solve(mu, p_in, p_out).unwrap();
+                let fresh = single_phase_flow(&net, mu, p_in, p_out).unwrap();
+                assert!(kept.pressure[n].is_nan() && kept.pressure[n + 1].is_nan());
+                let bits = |f: &SinglePhaseFlow| {
+                    f.pressure.iter().map(|p| p.to_bits()).collect::<Vec<_>>()
+                };
+                assert_eq!(bits(&kept), bits(&fresh));
+                assert_eq!(kept.flow_rate.to_bits(), fresh.flow_rate.to_bits());
+            }
+            assert!(solver.solve(-1.0, 1.0, 0.0).is_err());
+            assert!(solver.solve(1e-3, f64::NAN, 0.0).is_err());
+            assert!(format!("{solver:?}").contains("unknowns"));
         }
-        assert!(solver.solve(-1.0, 1.0, 0.0).is_err());
-        assert!(solver.solve(1e-3, f64::NAN, 0.0).is_err());
-        assert!(format!("{solver:?}").contains("unknowns"));
     }
 
     /// Fixed sets that leave nothing to solve, or no outlet, or an inlet pore in the outlet set.

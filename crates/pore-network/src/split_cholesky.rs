@@ -12,8 +12,8 @@
 //! ```
 //!
 //! so L_FA L_FAᵀ = K_SS − K_SA K_AA⁻¹ K_AS, and likewise for B. The separator's Schur complement
-//! is S̃ = K_SS − K_SA K_AA⁻¹ K_AS − K_SB K_BB⁻¹ K_BS = L_FA L_FAᵀ + L_FB L_FBᵀ − K_SS (dense, S
-//! is a lattice line), and a solve is, with each half on its own rayon task,
+//! is S̃ = K_SS − K_SA K_AA⁻¹ K_AS − K_SB K_BB⁻¹ K_BS = L_FA L_FAᵀ + L_FB L_FBᵀ − K_SS (dense; on
+//! a lattice S is a lattice line), and a solve is, with each half on its own rayon task,
 //!
 //! ```text
 //! [z_A; t_A] = L_MA⁻¹ [b_A; 0]            (so W_Aᵀ z_A = −L_FA t_A)
@@ -21,17 +21,22 @@
 //! [x_A; x_S] = L_MA⁻ᵀ [z_A; L_FAᵀ x_S]    (x_A = L_A⁻ᵀ (z_A − W_A x_S))
 //! ```
 //!
-//! Every factorisation and product runs with `Par::Seq`, so the bits are the same on one
-//! thread or two (the two tasks do not share data). Systems below [`SPLIT_MIN`] unknowns, or
-//! whose order has no top split, are factorised whole.
+//! Every factorisation, product and triangular solve is called with `Par::Seq` (none of faer's
+//! global-parallelism entry points), so the bits are the same on one thread or two (the two
+//! tasks do not share data). The backward pass recovers x_S from L_FAᵀ x_S inside faer's
+//! solve, a round trip that costs round-off only. Systems below [`SPLIT_MIN`] unknowns, whose
+//! order has no top split or whose separator exceeds 2 √n, are factorised whole.
 
 use crate::Error;
 use crate::huge_pages::HugePageValues;
 use crate::nested_dissection::TopSplit;
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
 use faer::linalg::matmul::matmul;
 use faer::linalg::matmul::triangular::{BlockStructure, matmul as triangular_matmul};
-use faer::linalg::solvers::Solve;
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::supernodal::{SupernodalLltRef, SymbolicSupernodalCholesky};
 use faer::sparse::linalg::cholesky::{
@@ -311,6 +316,10 @@ struct Split {
     halves: [Half; 2],
     /// K_SS's entries as (place in the system's values, row, column) in S, lower triangle.
     separator_block: Vec<(usize, usize, usize)>,
+    /// S̃, then its Cholesky factor (lower triangle).
+    schur: Mat<f64>,
+    /// Scratch of the dense factorisation.
+    work: MemBuffer,
 }
 
 /// A factorisation kept for refactorisation with new values: whole or split at the top
@@ -327,21 +336,31 @@ enum Kind {
 
 impl SplitCholesky {
     /// The symbolic factorisation of the upper triangle (`col_ptr`, `row_idx`) of a system in
-    /// a nested-dissection order whose top-level split is `top`.
+    /// a nested-dissection order whose top-level split is `top`: split when the system has at
+    /// least [`SPLIT_MIN`] unknowns, both halves and the separator are non-empty, and the
+    /// separator has at most 2 √n unknowns (a lattice line has √n; a larger one, from a
+    /// network the geometric split does not cut cleanly, would make the dense separator
+    /// cost more than the sparse halves).
     pub(crate) fn new(
         col_ptr: Vec<usize>,
         row_idx: Vec<usize>,
         top: Option<TopSplit>,
     ) -> Result<Self, Error> {
         let n = col_ptr.len() - 1;
-        let top = match top {
-            Some(t) if n >= SPLIT_MIN && t.low > 0 && t.high > 0 && t.separator > 0 => t,
-            _ => {
-                return Ok(SplitCholesky(Kind::Whole(Box::new(Factor::new(
-                    col_ptr, row_idx, false,
-                )?))));
+        match top {
+            Some(t) if n >= SPLIT_MIN && (t.separator as f64) <= 2.0 * (n as f64).sqrt() => {
+                Self::split(col_ptr, row_idx, t)
             }
-        };
+            _ => Ok(SplitCholesky(Kind::Whole(Box::new(Factor::new(col_ptr, row_idx, false)?)))),
+        }
+    }
+
+    /// [`SplitCholesky::new`] split at `top` whatever the sizes (whole if a part is empty).
+    fn split(col_ptr: Vec<usize>, row_idx: Vec<usize>, top: TopSplit) -> Result<Self, Error> {
+        if top.low == 0 || top.high == 0 || top.separator == 0 {
+            return Ok(SplitCholesky(Kind::Whole(Box::new(Factor::new(col_ptr, row_idx, false)?))));
+        }
+        let n = col_ptr.len() - 1;
         let s0 = n - top.separator;
         let mut separator_block = Vec::new();
         for k in s0..n {
@@ -355,7 +374,19 @@ impl SplitCholesky {
             || Half::new(&col_ptr, &row_idx, 0, top.low, top.separator),
             || Half::new(&col_ptr, &row_idx, top.low, top.high, top.separator),
         );
-        Ok(SplitCholesky(Kind::Split(Box::new(Split { top, halves: [a?, b?], separator_block }))))
+        let work = MemBuffer::try_new(cholesky_in_place_scratch::<f64>(
+            top.separator,
+            PAR,
+            Default::default(),
+        ))
+        .map_err(solve_error)?;
+        Ok(SplitCholesky(Kind::Split(Box::new(Split {
+            top,
+            halves: [a?, b?],
+            separator_block,
+            schur: Mat::zeros(top.separator, top.separator),
+            work,
+        }))))
     }
 
     /// Factorises the system with `values` (its upper triangle, in the pattern's order) and
@@ -375,13 +406,14 @@ impl SplitCholesky {
         }
     }
 
-    /// Entries of the factor(s) (the halves' sparse factors and the separator's dense one).
-    pub(crate) fn factor_entries(&self) -> usize {
+    /// Values held: the sparse factor(s), and for a split the five dense separator matrices
+    /// (each half's L_F and L_F L_Fᵀ, and S̃'s factor).
+    pub(crate) fn held_values(&self) -> usize {
         match &self.0 {
             Kind::Whole(f) => f.values.len(),
             Kind::Split(s) => {
                 let n_s = s.top.separator;
-                s.halves.iter().map(|h| h.factor.values.len()).sum::<usize>() + n_s * (n_s + 1) / 2
+                s.halves.iter().map(|h| h.factor.values.len()).sum::<usize>() + 5 * n_s * n_s
             }
         }
     }
@@ -400,8 +432,9 @@ impl Split {
         );
         ra?;
         rb?;
-        // S̃ = L_FA L_FAᵀ + L_FB L_FBᵀ − K_SS (lower triangle).
-        let mut schur = Mat::<f64>::zeros(separator, separator);
+        // S̃ = L_FA L_FAᵀ + L_FB L_FBᵀ − K_SS (lower triangle), factorised in place (`PAR`:
+        // faer's `Mat::llt` would take its global parallelism, and other bits on two threads).
+        let schur = &mut self.schur;
         for j in 0..separator {
             for i in j..separator {
                 schur[(i, j)] = a.complement[(i, j)] + h.complement[(i, j)];
@@ -410,11 +443,19 @@ impl Split {
         for &(e, i, j) in &self.separator_block {
             schur[(i, j)] -= values[e];
         }
-        let llt = schur.llt(Side::Lower).map_err(solve_error)?;
+        cholesky_in_place(
+            schur.as_mut(),
+            Default::default(),
+            PAR,
+            MemStack::new(&mut self.work),
+            Default::default(),
+        )
+        .map_err(solve_error)?;
         for ((x, &ca), &cb) in b_s.iter_mut().zip(&a.coupling).zip(&h.coupling) {
             *x += ca + cb;
         }
-        llt.solve_in_place(column_mut(b_s));
+        solve_lower_triangular_in_place(schur.as_ref(), column_mut(b_s), PAR);
+        solve_upper_triangular_in_place(schur.transpose(), column_mut(b_s), PAR);
         rayon::join(|| a.backward(b_s, b_a), || h.backward(b_s, b_b));
         Ok(())
     }
@@ -439,16 +480,20 @@ mod tests {
     /// random couplings in [0.1, 1] and a grounded first column (diagonal + 1), its top split
     /// and a random right-hand side.
     fn grid_system(size: usize) -> System {
-        let n = size * size;
+        grid(size, size, 1.0)
+    }
+
+    /// [`grid_system`] on an nx × ny grid whose x spacing is `x_scale`.
+    fn grid(nx: usize, ny: usize, x_scale: f64) -> System {
+        let n = nx * ny;
         let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
         let (x, y): (Vec<f64>, Vec<f64>) =
-            (0..n).map(|p| ((p % size) as f64, (p / size) as f64)).unzip();
+            (0..n).map(|p| (x_scale * (p % nx) as f64, (p / nx) as f64)).unzip();
         let mut coupling = vec![Vec::new(); n];
         for p in 0..n {
-            let (i, j) = (p % size, p / size);
-            for q in [(i + 1 < size).then(|| p + 1), (j + 1 < size).then(|| p + size)]
-                .into_iter()
-                .flatten()
+            let (i, j) = (p % nx, p / nx);
+            for q in
+                [(i + 1 < nx).then(|| p + 1), (j + 1 < ny).then(|| p + nx)].into_iter().flatten()
             {
                 let g = uniform(&mut rng, 0.1, 1.0);
                 coupling[p].push((q, g));
@@ -473,7 +518,7 @@ mod tests {
             let k = position[p as usize];
             let mut column: Vec<(usize, f64)> =
                 coupling[p as usize].iter().map(|&(q, g)| (position[q], -g)).collect();
-            let grounded = if (p as usize).is_multiple_of(size) { 1.0 } else { 0.0 };
+            let grounded = if (p as usize).is_multiple_of(nx) { 1.0 } else { 0.0 };
             column.push((k, grounded - column.iter().map(|e| e.1).sum::<f64>()));
             column.retain(|e| e.0 <= k);
             column.sort_by_key(|e| e.0);
@@ -516,7 +561,56 @@ mod tests {
         assert!(residual < 1e-12, "{residual}");
     }
 
-    /// A system that is not positive definite gives an error, not a panic, on both paths.
+    /// A long separator (1,000 unknowns: 11 columns 150 apart in x, 1,000 rows; the top split
+    /// cuts between columns 4 and 5, the halves then split across their rows): the same bits on one and two rayon threads (faer's
+    /// dense Cholesky would go parallel at this size if it were not told `Par::Seq`) and the
+    /// whole solve's values to round-off.
+    #[test]
+    fn a_long_separator_gives_the_same_bits_on_one_and_two_threads() {
+        let (col_ptr, row_idx, values, top, b) = grid(11, 1000, 150.0);
+        let top = top.unwrap();
+        assert_eq!((top.low, top.high, top.separator), (4000, 6000, 1000));
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut c = SplitCholesky::split(col_ptr.clone(), row_idx.clone(), top).unwrap();
+                assert!(matches!(c.0, Kind::Split(_)));
+                let mut x = b.clone();
+                c.factorize_and_solve(&values, &mut x).unwrap();
+                x
+            })
+        };
+        let (one, two) = (on(1), on(2));
+        let differing = one.iter().zip(&two).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+        assert_eq!(differing, 0, "unknowns with other bits on two threads");
+        let mut whole = b.clone();
+        let mut c = SplitCholesky::new(col_ptr.clone(), row_idx.clone(), None).unwrap();
+        c.factorize_and_solve(&values, &mut whole).unwrap();
+        let scale = whole.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = one.iter().zip(&whole).fold(0.0f64, |m, (a, w)| m.max((a - w).abs()));
+        assert!(worst < 1e-12 * scale, "{worst} of {scale}");
+    }
+
+    /// Both halves positive definite but the whole not: the dense Schur complement's
+    /// factorisation is the one that fails, with an error.
+    #[test]
+    fn an_indefinite_schur_complement_is_an_error() {
+        // K = [[1, 0, −1], [0, 1, −1], [−1, −1, 1.5]]: M_A = M_B = [[1, −1], [−1, 1.5]] are
+        // positive definite, S̃ = 1.5 − 1 − 1 < 0.
+        let (col_ptr, row_idx) = (vec![0, 1, 2, 5], vec![0, 1, 0, 1, 2]);
+        let values = [1.0, 1.0, -1.0, -1.0, 1.5];
+        let top = TopSplit { low: 1, high: 1, separator: 1 };
+        let mut c = SplitCholesky::split(col_ptr, row_idx, top).unwrap();
+        assert!(matches!(c.0, Kind::Split(_)));
+        assert!(c.factorize_and_solve(&values, &mut [1.0, 1.0, 1.0]).is_err());
+        let mut x = [1.0, 1.0, 1.0];
+        c.factorize_and_solve(&[1.0, 1.0, -1.0, -1.0, 3.0], &mut x).unwrap();
+        // K = [[1, 0, −1], [0, 1, −1], [−1, −1, 3]] x = 1: x = (4, 4, 3).
+        assert!(x.iter().zip([4.0, 4.0, 3.0]).all(|(a, b)| (a - b).abs() < 1e-14), "{x:?}");
+    }
+
+    /// A system that is not positive definite gives an error, not a panic, on both paths
+    /// (here a half's sparse factorisation fails: its separator diagonal is negative).
     #[test]
     fn an_indefinite_system_is_an_error() {
         let (col_ptr, row_idx, mut values, top, b) = grid_system(100);

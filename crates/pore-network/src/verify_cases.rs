@@ -326,15 +326,22 @@ fn flow_permeability(mode: Mode) -> Result<Outcome, String> {
         result = single_phase_flow(&disordered, mu, p_in, p_out).map(|f| f.relative_imbalance);
     });
     let imbalance = result.map_err(text)?;
+    let fresh = single_phase_flow(&disordered, mu, p_in, p_out).map_err(text)?;
     let mut solver = SinglePhaseFlowSolver::new(&disordered).map_err(text)?;
-    let mut repeat = Ok(0.0);
+    let mut repeat = Err(Error::field("solver", "not run"));
     let kept = median_seconds(3, || {
-        repeat = solver.solve(mu, p_in, p_out).map(|f| f.relative_imbalance);
+        repeat = solver.solve(mu, p_in, p_out);
     });
-    repeat.map_err(text)?;
+    let repeat = repeat.map_err(text)?;
+    // A kept solver refactorises into its buffers: it must give the one-shot's bits.
+    let bits =
+        |f: &crate::SinglePhaseFlow| f.pressure.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
+    if bits(&repeat) != bits(&fresh) {
+        return Err("a kept solver's repeat differs from the one-shot solve".into());
+    }
     let error = ((k - k_exact) / k_exact).abs().max(linear_error).max(imbalance);
-    // A backward-stable solve's forward error is up to ε κ: κ = λ_max/λ_min of the lattice
-    // Laplacian with two fixed faces, 8 g against g (π/(L − 1))².
+    // A backward-stable solve's forward error is of the order ε κ: κ = λ_max/λ_min of the
+    // lattice Laplacian with two fixed faces, 8 g against g (π/(L − 1))².
     let condition = 8.0 * ((l - 1) as f64 / std::f64::consts::PI).powi(2);
     let tolerance = f64::EPSILON * condition;
     Ok(Outcome::new(
@@ -349,11 +356,12 @@ fn flow_permeability(mode: Mode) -> Result<Outcome, String> {
          K = {k:.6e} m² against π r⁴/(8 (2a)²) = {k_exact:.6e} m², worst pressure error against \
          the linear profile {linear_error:.2e} of p_in. Disordered lattice (λ = 0.5, seed 1): \
          |inflow − outflow|/inflow = {imbalance:.2e}; wall time (median of 3) {one_shot:.4} s \
-         for a one-shot solve, {kept:.4} s for a kept solver's repeat. The error is the worst \
-         of the three relative figures; the tolerance is the round-off bound ε κ of a \
-         backward-stable solve, κ = 8 (L − 1)²/π² = {condition:.3e} the lattice Laplacian's \
-         condition number (the error grows as L²: 2.0e-12 at L = 200, 7.6e-12 at L = 400, \
-         the same with the split and the whole factorisation).",
+         for a one-shot solve, {kept:.4} s for a kept solver's repeat (whose pressures have the \
+         one-shot's bits, checked). The error is the worst of the three relative figures; the \
+         tolerance is the round-off scale ε κ of a backward-stable solve, κ = 8 (L − 1)²/π² = \
+         {condition:.3e} the lattice Laplacian's condition number (not a strict bound: the \
+         permeability is a derived flux; measured 0.27 ε κ at L = 200 and 400 — 2.0e-12 and \
+         7.6e-12, growing as L², the same with the split and the whole factorisation).",
         p_in - p_out
     )))
 }
