@@ -5,10 +5,17 @@
 
 use crate::Error;
 use crate::pore_flow::Operator;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{MatMut, Side};
+use faer::{Conj, MatMut, Par, Side};
+use std::sync::Arc;
+
+/// One thread for the factorisation and the solve, given explicitly: faer's high-level
+/// solvers take faer's global (rayon) parallelism, whose bits may depend on the thread count.
+const PAR: Par = Par::Seq;
 
 /// Pattern, symbolic factorisation and the last numeric factorisation.
 #[derive(Debug, Clone)]
@@ -19,10 +26,11 @@ pub(crate) struct ImplicitFluid {
     diagonal: Vec<usize>,
     /// Positions (i, j) and (j, i) of each interior link in `values`.
     link_entries: Vec<[usize; 2]>,
-    symbolic: SymbolicLlt<usize>,
+    /// The symbolic factorisation (approximate minimum degree order), shared by clones.
+    symbolic: Arc<SymbolicCholesky<usize>>,
     values: Vec<f64>,
-    /// The storage rate of the kept factorisation and the factorisation [1/s].
-    factor: Option<(f64, Llt<usize, f64>)>,
+    /// The storage rate of the kept factorisation and the factor's values [1/s].
+    factor: Option<(f64, Vec<f64>)>,
 }
 
 fn solver_error(step: u64, e: impl std::fmt::Debug) -> Error {
@@ -52,11 +60,15 @@ impl ImplicitFluid {
         let diagonal = (0..n).map(|j| position(j, j)).collect();
         let link_entries =
             links.iter().map(|&(i, j, _)| [position(i, j), position(j, i)]).collect();
-        let symbolic = SymbolicLlt::try_new(
-            SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx),
-            Side::Lower,
-        )
-        .map_err(|e| solver_error(0, e))?;
+        let symbolic = Arc::new(
+            factorize_symbolic_cholesky(
+                SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx),
+                Side::Lower,
+                SymmetricOrdering::Amd,
+                Default::default(),
+            )
+            .map_err(|e| solver_error(0, e))?,
+        );
         let values = vec![0.0; row_idx.len()];
         Ok(ImplicitFluid {
             col_ptr,
@@ -103,12 +115,33 @@ impl ImplicitFluid {
                 SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx),
                 &self.values,
             );
-            let llt = Llt::try_new_with_symbolic(self.symbolic.clone(), matrix, Side::Lower)
+            let mut factor = vec![0.0; self.symbolic.len_val()];
+            let mut work = MemBuffer::try_new(
+                self.symbolic.factorize_numeric_llt_scratch::<f64>(PAR, Default::default()),
+            )
+            .map_err(|e| solver_error(step, e))?;
+            self.symbolic
+                .factorize_numeric_llt::<f64>(
+                    &mut factor,
+                    matrix,
+                    Side::Lower,
+                    Default::default(),
+                    PAR,
+                    MemStack::new(&mut work),
+                    Default::default(),
+                )
                 .map_err(|e| solver_error(step, e))?;
-            self.factor = Some((storage_rate, llt));
+            self.factor = Some((storage_rate, factor));
         }
-        if let Some((_, llt)) = &self.factor {
-            llt.solve_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1));
+        if let Some((_, factor)) = &self.factor {
+            let mut work = MemBuffer::try_new(self.symbolic.solve_in_place_scratch::<f64>(1, PAR))
+                .map_err(|e| solver_error(step, e))?;
+            LltRef::new(&self.symbolic, factor).solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(rhs, n, 1),
+                PAR,
+                MemStack::new(&mut work),
+            );
         }
         Ok(())
     }
