@@ -321,12 +321,12 @@ fn flow_permeability(mode: Mode) -> Result<Outcome, String> {
         })
         .fold(0.0, f64::max);
     let disordered = SquareLattice::report(l, 0.5, Injection::Face).build(1).map_err(text)?;
-    let mut result = Ok(0.0);
+    let mut fresh = Err(Error::field("solver", "not run"));
     let one_shot = median_seconds(3, || {
-        result = single_phase_flow(&disordered, mu, p_in, p_out).map(|f| f.relative_imbalance);
+        fresh = single_phase_flow(&disordered, mu, p_in, p_out);
     });
-    let imbalance = result.map_err(text)?;
-    let fresh = single_phase_flow(&disordered, mu, p_in, p_out).map_err(text)?;
+    let fresh = fresh.map_err(text)?;
+    let imbalance = fresh.relative_imbalance;
     let mut solver = SinglePhaseFlowSolver::new(&disordered).map_err(text)?;
     let mut repeat = Err(Error::field("solver", "not run"));
     let kept = median_seconds(3, || {
