@@ -6,14 +6,17 @@
 //! ```
 //!
 //! Defaults: L = 61, λ = 0.3, Ca = 1e-3, seed 1, implicit pressure update; the report's a = 0.1 µm,
-//! γ = 0.07 N/m, μ = 1 mPa·s, p0 = 0. EVENTS.csv: `step,pore,throat,time,gas_pressure`.
+//! γ = 0.07 N/m, μ = 1 mPa·s, p0 = 0. EVENTS.csv: `step,pore,throat,time,gas_pressure`. On a
+//! terminal a progress line shows the pores invaded, the simulated time and the gas pressure.
 
 use pore_network::{
-    DrainageControls, DrainageParameters, Injection, LinearSolver, PressureScheme, SquareLattice,
-    drain, pressure_svg, write_atomically, write_network_vtp,
+    DrainageControls, DrainageEvent, DrainageParameters, Injection, LinearSolver, PressureScheme,
+    SquareLattice, drain_with_progress, pressure_svg, write_atomically, write_network_vtp,
 };
 use std::fmt::Write as _;
+use std::io::{IsTerminal, Write as _};
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
 fn run(args: &[String]) -> Result<String, String> {
     let (mut size, mut disorder, mut ca, mut seed, mut explicit, mut cholesky, mut cg) =
@@ -61,18 +64,37 @@ fn run(args: &[String]) -> Result<String, String> {
     } else {
         PressureScheme::Implicit { max_step: 1.0 }
     };
-    let start = std::time::Instant::now();
+    let start = Instant::now();
     let linear_solver = match (cholesky, cg) {
         (true, _) => LinearSolver::Cholesky,
         (_, true) => LinearSolver::ConjugateGradient,
         _ => LinearSolver::Automatic,
     };
-    let d = drain(
+    let terminal = std::io::stderr().is_terminal();
+    let mut shown = start;
+    let mut progress = |e: &DrainageEvent| {
+        if terminal && shown.elapsed() >= Duration::from_millis(200) {
+            shown = Instant::now();
+            eprint!(
+                "\r{} pores invaded, t = {:.3e} s, p_g = {:.4e} Pa, {:.0} s",
+                e.step,
+                e.time,
+                e.gas_pressure,
+                start.elapsed().as_secs_f64()
+            );
+            let _ = std::io::stderr().flush();
+        }
+    };
+    let d = drain_with_progress(
         &net,
         params,
         DrainageControls { scheme, linear_solver, max_invasions, ..DrainageControls::EXPLICIT },
+        &mut progress,
     )
     .map_err(|e| e.to_string())?;
+    if terminal {
+        eprintln!();
+    }
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = svg {
         let image = pressure_svg(&net, &d.pressure, &d.gas, d.gas_pressure, 0.0, 800)

@@ -2,20 +2,24 @@
 //!
 //! ```text
 //! cargo run --release -p pore-network --example phase_diagram -- [--size L] [--seeds N]
-//!     [--ca-stars A,B,..] [--disorders X,Y,..] [--shard i/n] --out SHARD.csv
+//!     [--ca-stars A,B,..] [--disorders X,Y,..] [--shard i/n] [--resume] --out SHARD.csv
 //! ```
 //!
 //! Grid: Ca* = 0.01 … 100 (half decades) × λ = 0.1, 0.2, 0.3, 0.45, 0.6, 0.8 unless given,
-//! `--seeds` seeds per point (default 1), L = 200 by default. Shard i of n runs points k with k mod n = i; the CSV
-//! rows carry the point index so shards can be concatenated.
+//! `--seeds` seeds per point (default 1), L = 200 by default. Shard i of n runs points k with
+//! k mod n = i; the CSV rows carry the point index so shards can be concatenated. Each point's
+//! row is also written, as soon as it is done, to `SHARD.csv.points/point-k.csv`; after a
+//! killed or timed-out job, `--resume` runs only the points without a file and writes the same
+//! `SHARD.csv` as an uninterrupted run. On a terminal a progress line counts the points.
 
-use pore_network::{phase_grid, run_phase_diagram, write_atomically};
-use std::fmt::Write as _;
+use pore_network::{phase_grid, run_phase_diagram_in, write_atomically};
+use std::io::{IsTerminal, Write as _};
 use std::process::ExitCode;
 
 fn run(args: &[String]) -> Result<String, String> {
     let (mut size, mut seeds, mut shard, mut shards, mut out) =
         (200usize, 1usize, 0usize, 1usize, None);
+    let mut resume = false;
     let mut ca_stars: Vec<f64> = (0..=8).map(|k| 10f64.powf(-2.0 + 0.5 * k as f64)).collect();
     let mut disorders = vec![0.1, 0.2, 0.3, 0.45, 0.6, 0.8];
     let list = |value: &str, name: &str| -> Result<Vec<f64>, String> {
@@ -23,6 +27,11 @@ fn run(args: &[String]) -> Result<String, String> {
     };
     let mut i = 0;
     while i < args.len() {
+        if args[i] == "--resume" {
+            resume = true;
+            i += 1;
+            continue;
+        }
         let value = args.get(i + 1).ok_or_else(|| format!("{} needs a value", args[i]))?;
         match args[i].as_str() {
             "--size" => size = value.parse().map_err(|e| format!("--size: {e}"))?,
@@ -41,33 +50,30 @@ fn run(args: &[String]) -> Result<String, String> {
     }
     let out = out.ok_or("--out SHARD.csv is required")?;
     let points = phase_grid(&ca_stars, &disorders, seeds, 1000);
-    let indices: Vec<usize> = (0..points.len()).filter(|k| k % shards == shard).collect();
-    let results = run_phase_diagram(size, &points, shard, shards).map_err(|e| e.to_string())?;
-    let mut csv = String::from(
-        "point,disorder,modified_capillary_number,capillary_number,seed,regime,trapped_fraction,ip_trapped_fraction,box_dimension,sandbox_dimension,invaded_fraction,front_roughness,seconds\n",
-    );
-    for (k, r) in indices.iter().zip(&results) {
-        let _ = writeln!(
-            csv,
-            "{k},{:?},{:?},{:?},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            r.point.disorder,
-            r.point.modified_capillary_number,
-            r.capillary_number,
-            r.point.seed,
-            r.regime,
-            r.features.trapped_fraction,
-            r.ip_trapped_fraction,
-            r.features.box_dimension.dimension,
-            r.features.sandbox_dimension.as_ref().map_or(f64::NAN, |f| f.dimension),
-            r.features.invaded_fraction,
-            r.features.front_roughness,
-            r.seconds
-        );
+    let points_dir = format!("{out}.points");
+    let terminal = std::io::stderr().is_terminal();
+    let progress = |done: usize, total: usize| {
+        if terminal {
+            eprint!("\rshard {shard}/{shards}: {done}/{total} points");
+            let _ = std::io::stderr().flush();
+        }
+    };
+    let csv = run_phase_diagram_in(
+        points_dir.as_ref(),
+        size,
+        &points,
+        (shard, shards),
+        resume,
+        &progress,
+    )
+    .map_err(|e| e.to_string())?;
+    if terminal {
+        eprintln!();
     }
     write_atomically(&out, csv.as_bytes()).map_err(|e| e.to_string())?;
     Ok(format!(
-        "shard {shard}/{shards}: {} of {} points written to {out}",
-        results.len(),
+        "shard {shard}/{shards}: {} of {} points written to {out} (rows also in {points_dir})",
+        csv.lines().count() - 1,
         points.len()
     ))
 }

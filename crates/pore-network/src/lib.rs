@@ -63,11 +63,14 @@ pub use network_file::{
     write_atomically, write_network,
 };
 pub use pattern_regime::{CF_TRAPPING_SHARE, PatternFeatures, Regime, classify, pattern_features};
-pub use phase_diagram::{PhasePoint, PhaseResult, phase_grid, run_phase_diagram, run_phase_point};
+pub use phase_diagram::{
+    PHASE_CSV_HEADER, PhasePoint, PhaseResult, phase_grid, run_phase_diagram, run_phase_diagram_in,
+    run_phase_point,
+};
 pub use single_phase_flow::{SinglePhaseFlow, SinglePhaseFlowSolver, single_phase_flow};
 pub use square_lattice::{Injection, SquareLattice};
 pub use verify_cases::verification_cases;
 pub use viscous_drainage::{
     AUTOMATIC_CHOLESKY_PORES, Drainage, DrainageControls, DrainageEvent, DrainageParameters,
-    DrainageVolumes, LimitPolicy, LinearSolver, PressureScheme, drain,
+    DrainageVolumes, LimitPolicy, LinearSolver, PressureScheme, drain, drain_with_progress,
 };

@@ -1,11 +1,17 @@
 //! The Ca*–λ phase diagram of drainage in a rigid medium (Fig 90): one viscous-drainage run per
-//! point, each from its own seed, in parallel with rayon, runnable in shards.
+//! point, each from its own seed, in parallel with rayon, runnable in shards, and resumable:
+//! [`run_phase_diagram_in`] writes each point's CSV row to its own file as it finishes and, on
+//! resume, reads back the rows already written instead of running their points again.
 
 use crate::{
     DrainageControls, DrainageParameters, Error, Injection, InvasionOptions, PatternFeatures,
     PressureScheme, Regime, SquareLattice, StopAt, classify, drain, invade, pattern_features,
+    write_atomically,
 };
 use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One point of the diagram.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,14 +61,20 @@ pub fn phase_grid(
     points
 }
 
+/// Eq 48 inverted: the capillary number Ca = Ca* χ(λ)/L of a point on an L×L lattice (the
+/// report's L/a = number of pores per side, Fig 89) [-].
+fn capillary_number(size: usize, point: PhasePoint) -> Result<f64, Error> {
+    let chi = capillary_core::disorder_factor(point.disorder)?;
+    Ok(point.modified_capillary_number * chi / size as f64)
+}
+
 /// Runs one point on an L×L centre-injected lattice with the report's a = 0.1 µm, γ = 0.07 N/m,
-/// μ = 1 mPa·s; Ca = Ca* χ(λ)/L (the report's L/a = number of pores per side, Fig 89).
+/// μ = 1 mPa·s; Ca = Ca* χ(λ)/L.
 pub fn run_phase_point(size: usize, point: PhasePoint) -> Result<PhaseResult, Error> {
     let start = std::time::Instant::now();
     let lattice = SquareLattice::report(size, point.disorder, Injection::Centre);
     let network = lattice.build(point.seed)?;
-    let chi = capillary_core::disorder_factor(point.disorder)?;
-    let ca = point.modified_capillary_number * chi / size as f64;
+    let ca = capillary_number(size, point)?;
     let params = DrainageParameters::from_capillary_number(
         ca,
         size,
@@ -109,6 +121,101 @@ pub fn run_phase_diagram(
         .collect()
 }
 
+/// The header of the phase-diagram CSV ([`PhaseResult::csv_row`]).
+pub const PHASE_CSV_HEADER: &str = "point,disorder,modified_capillary_number,capillary_number,seed,regime,trapped_fraction,ip_trapped_fraction,box_dimension,sandbox_dimension,invaded_fraction,front_roughness,seconds";
+
+/// The first five columns of point `k`'s row: what identifies the point (Ca carries L).
+fn row_key(k: usize, point: PhasePoint, capillary_number: f64) -> String {
+    format!(
+        "{k},{:?},{:?},{:?},{}",
+        point.disorder, point.modified_capillary_number, capillary_number, point.seed
+    )
+}
+
+impl PhaseResult {
+    /// The result as one CSV row of [`PHASE_CSV_HEADER`] for point index `k`, floats written
+    /// so that they read back to the same bits (no newline).
+    pub fn csv_row(&self, k: usize) -> String {
+        let mut row = row_key(k, self.point, self.capillary_number);
+        let f = &self.features;
+        let _ = write!(
+            row,
+            ",{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            self.regime,
+            f.trapped_fraction,
+            self.ip_trapped_fraction,
+            f.box_dimension.dimension,
+            f.sandbox_dimension.as_ref().map_or(f64::NAN, |d| d.dimension),
+            f.invaded_fraction,
+            f.front_roughness,
+            self.seconds
+        );
+        row
+    }
+}
+
+/// Runs shard `shard` of `shards` as [`run_phase_diagram`] does, writing point k's CSV row to
+/// `dir/point-k.csv` as soon as it finishes (temporary file and rename, so a killed run leaves
+/// only whole rows). With `resume`, a point whose file exists is read back instead of run,
+/// after checking that the row is this point's (index, λ, Ca*, Ca — which carries L — and
+/// seed). `progress(done, total)` is called as each point of the shard is settled. Returns the
+/// shard's CSV (header and rows in point order): a resumed run returns the same bytes as one
+/// that was never interrupted.
+pub fn run_phase_diagram_in(
+    dir: &Path,
+    size: usize,
+    points: &[PhasePoint],
+    (shard, shards): (usize, usize),
+    resume: bool,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<String, Error> {
+    if shards == 0 || shard >= shards {
+        return Err(Error::field("shard", format!("shard {shard} of {shards} does not exist")));
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Error::File { path: dir.display().to_string(), reason: e.to_string() })?;
+    let mine: Vec<usize> = (0..points.len()).filter(|k| k % shards == shard).collect();
+    let done = AtomicUsize::new(0);
+    let rows: Vec<String> = mine
+        .par_iter()
+        .map(|&k| {
+            let point = points[k];
+            let path = dir.join(format!("point-{k}.csv"));
+            let key = row_key(k, point, capillary_number(size, point)?);
+            let row = if resume && path.exists() {
+                let text = std::fs::read_to_string(&path).map_err(|e| Error::File {
+                    path: path.display().to_string(),
+                    reason: e.to_string(),
+                })?;
+                let row = text.trim_end().to_string();
+                if row.strip_prefix(key.as_str()).is_none_or(|rest| !rest.starts_with(',')) {
+                    return Err(Error::File {
+                        path: path.display().to_string(),
+                        reason: format!(
+                            "holds another point's row (expected it to start with `{key},`): \
+                             it was written by another grid or size; remove it or use another \
+                             directory"
+                        ),
+                    });
+                }
+                row
+            } else {
+                let row = run_phase_point(size, point)?.csv_row(k);
+                write_atomically(&path, format!("{row}\n").as_bytes())?;
+                row
+            };
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, mine.len());
+            Ok(row)
+        })
+        .collect::<Result<_, Error>>()?;
+    let mut csv = format!("{PHASE_CSV_HEADER}\n");
+    for row in rows {
+        csv.push_str(&row);
+        csv.push('\n');
+    }
+    Ok(csv)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,5 +243,52 @@ mod tests {
         all.sort_unstable();
         assert_eq!(sharded, all);
         assert!(run_phase_diagram(13, &points, 2, 2).is_err());
+    }
+
+    /// Drops a row's last column (the wall time, the one column a rerun changes).
+    fn without_seconds(csv: &str) -> Vec<String> {
+        csv.lines().map(|l| l.rsplit_once(',').map_or(l, |(head, _)| head).to_string()).collect()
+    }
+
+    #[test]
+    fn a_resumed_sweep_reads_back_the_rows_written_and_runs_only_the_missing_points() {
+        let points = phase_grid(&[0.1, 10.0], &[0.3], 2, 7);
+        let dir = std::env::temp_dir().join(format!("pore-network-phase-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let quiet = |_: usize, _: usize| {};
+        let first = run_phase_diagram_in(&dir, 13, &points, (0, 1), false, &quiet).unwrap();
+        assert_eq!(first.lines().next(), Some(PHASE_CSV_HEADER));
+        assert_eq!(first.lines().count(), points.len() + 1);
+        // A killed run: point 2's row was never written. Point 1's file is marked (its wall
+        // time set to 12345) to show that it is read back, not run again.
+        std::fs::remove_file(dir.join("point-2.csv")).unwrap();
+        let marked = format!(
+            "{},12345.0\n",
+            std::fs::read_to_string(dir.join("point-1.csv"))
+                .unwrap()
+                .trim_end()
+                .rsplit_once(',')
+                .unwrap()
+                .0
+        );
+        std::fs::write(dir.join("point-1.csv"), &marked).unwrap();
+        let calls = AtomicUsize::new(0);
+        let counted = |done: usize, total: usize| {
+            assert!(done <= total && total == points.len());
+            calls.fetch_add(1, Ordering::Relaxed);
+        };
+        let resumed = run_phase_diagram_in(&dir, 13, &points, (0, 1), true, &counted).unwrap();
+        assert_eq!(calls.load(Ordering::Relaxed), points.len());
+        assert_eq!(without_seconds(&resumed), without_seconds(&first));
+        let rows: Vec<&str> = resumed.lines().collect();
+        assert_eq!(rows[2], marked.trim_end());
+        assert_eq!(rows[1], first.lines().nth(1).unwrap());
+        assert!(dir.join("point-2.csv").exists());
+        // Rows of another size (Ca = Ca* χ/L differs) are refused, naming the file.
+        let other = run_phase_diagram_in(&dir, 15, &points, (0, 1), true, &quiet).unwrap_err();
+        let other = other.to_string();
+        assert!(other.contains("point-") && other.contains("another point's row"), "{other}");
+        assert!(run_phase_diagram_in(&dir, 13, &points, (1, 1), true, &quiet).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

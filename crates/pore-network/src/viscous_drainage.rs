@@ -329,6 +329,17 @@ pub fn drain(
     params: DrainageParameters,
     controls: DrainageControls,
 ) -> Result<Drainage, Error> {
+    drain_with_progress(network, params, controls, &mut |_| {})
+}
+
+/// [`drain`], calling `progress` with each invasion as it happens (for a progress display of
+/// a long run; it cannot change the run).
+pub fn drain_with_progress(
+    network: &Network,
+    params: DrainageParameters,
+    controls: DrainageControls,
+    progress: &mut dyn FnMut(&DrainageEvent),
+) -> Result<Drainage, Error> {
     let p = DrainageParameters::new(
         params.viscosity,
         params.injection_rate,
@@ -895,14 +906,16 @@ pub fn drain(
             }
             gas[i] = true;
             volumes.removed_with_invaded_pores += storage_capacity[i] * (pressure[i] - p0);
-            events.push(DrainageEvent {
+            let event = DrainageEvent {
                 step: events.len() + 1,
                 pore: i,
                 throat: t,
                 time,
                 gas_pressure: p_gas,
                 water_pressure: pressure[i],
-            });
+            };
+            progress(&event);
+            events.push(event);
             pressure[i] = p_gas;
             for (_, j) in network.neighbours(i) {
                 water_sum[j] = water_sum_of(j, &gas);

@@ -3,7 +3,7 @@
 
 use pore_network::{
     DrainageControls, DrainageParameters, Error, Injection, LimitPolicy, LinearSolver,
-    PressureScheme, SquareLattice, drain,
+    PressureScheme, SquareLattice, drain, drain_with_progress,
 };
 use proptest::prelude::*;
 use seep_core::StabilityError;
@@ -117,6 +117,22 @@ fn same_run_same_bits_on_one_and_two_threads() {
             assert!(a.linear_solves > a.factorisations, "the arrival solves reuse the factor");
         }
     }
+}
+
+#[test]
+fn progress_sees_every_invasion_in_order_and_changes_nothing() {
+    let net = SquareLattice::report(21, 0.5, Injection::Centre).build(3).unwrap();
+    let controls = DrainageControls {
+        scheme: PressureScheme::Implicit { max_step: 1e-9 },
+        ..DrainageControls::EXPLICIT
+    };
+    let mut seen = Vec::new();
+    let watched =
+        drain_with_progress(&net, params(1e-2, 21), controls, &mut |e| seen.push(*e)).unwrap();
+    let plain = drain(&net, params(1e-2, 21), controls).unwrap();
+    assert!(watched.breakthrough && !seen.is_empty());
+    assert_eq!(seen, watched.events);
+    assert_eq!(watched, plain);
 }
 
 /// Regression (round 2): a backward-Euler step sized by the old-pressure flow ended short of
