@@ -45,20 +45,14 @@ impl Assembly {
     /// A hash of the exact bits of every grain's position, velocity, angle and spin (FNV-1a).
     pub fn state_hash(&self) -> u64 {
         let g = self.grains();
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        let mut eat = |v: f64| {
-            for b in v.to_bits().to_le_bytes() {
-                h ^= b as u64;
-                h = h.wrapping_mul(0x0100_0000_01b3);
-            }
-        };
+        let mut h = seep_core::BitHash::new();
         for k in 0..g.len() {
             let (x, v) = (g.position(k), g.velocity(k));
             for value in [x[0], x[1], v[0], v[1], g.angle(k), g.spin(k)] {
-                eat(value);
+                h.f64(value);
             }
         }
-        h
+        h.finish()
     }
 }
 

@@ -2,16 +2,21 @@
 //!
 //! ```text
 //! cargo run --release -p pore-network --example drain -- [--size L] [--disorder λ] [--ca CA]
-//!     [--seed S] [--explicit] [--cholesky|--cg] [--invasions N] [--svg HALO.svg] [--vtp NET.vtp] [--csv EVENTS.csv]
+//!     [--seed S] [--explicit] [--cholesky|--cg] [--invasions N] [--svg HALO.svg] [--vtp NET.vtp]
+//!     [--csv EVENTS.csv] [--checkpoint FILE [--checkpoint-every STEPS]] [--resume FILE]
 //! ```
 //!
 //! Defaults: L = 61, λ = 0.3, Ca = 1e-3, seed 1, implicit pressure update; the report's a = 0.1 µm,
 //! γ = 0.07 N/m, μ = 1 mPa·s, p0 = 0. EVENTS.csv: `step,pore,throat,time,gas_pressure`. On a
 //! terminal a progress line shows the pores invaded, the simulated time and the gas pressure.
+//! With `--checkpoint`, the run's state is saved to FILE every STEPS steps (default 200;
+//! temporary file and rename); `--resume FILE` continues a killed run from it, with the same
+//! arguments otherwise, and ends with the same bits as a run never stopped.
 
 use pore_network::{
-    DrainageControls, DrainageEvent, DrainageParameters, Injection, LinearSolver, PressureScheme,
-    SquareLattice, drain_with_progress, pressure_svg, write_atomically, write_network_vtp,
+    DrainageCheckpoint, DrainageControls, DrainageEvent, DrainageHooks, DrainageParameters,
+    Injection, LinearSolver, PressureScheme, SquareLattice, drain_with, pressure_svg,
+    write_atomically, write_network_vtp,
 };
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write as _};
@@ -22,6 +27,7 @@ fn run(args: &[String]) -> Result<String, String> {
     let (mut size, mut disorder, mut ca, mut seed, mut explicit, mut cholesky, mut cg) =
         (61usize, 0.3, 1e-3, 1u64, false, false, false);
     let (mut svg, mut vtp, mut csv, mut max_invasions) = (None, None, None, usize::MAX);
+    let (mut checkpoint, mut every, mut resume) = (None::<String>, 200usize, None::<String>);
     let mut i = 0;
     while i < args.len() {
         let value = || args.get(i + 1).cloned().ok_or_else(|| format!("{} needs a value", args[i]));
@@ -50,6 +56,9 @@ fn run(args: &[String]) -> Result<String, String> {
             "--svg" => svg = Some(value()?),
             "--vtp" => vtp = Some(value()?),
             "--csv" => csv = Some(value()?),
+            "--checkpoint" => checkpoint = Some(value()?),
+            "--checkpoint-every" => every = value()?.parse().map_err(|e| bad(&e))?,
+            "--resume" => resume = Some(value()?),
             other => return Err(format!("unknown argument {other}")),
         }
         i += 2;
@@ -85,11 +94,17 @@ fn run(args: &[String]) -> Result<String, String> {
             let _ = std::io::stderr().flush();
         }
     };
-    let d = drain_with_progress(
+    let mut save = |c: &DrainageCheckpoint| c.save(checkpoint.as_deref().unwrap_or_default());
+    let hooks = DrainageHooks {
+        progress: Some(&mut progress),
+        checkpoint: checkpoint.is_some().then_some((every, &mut save as _)),
+        resume: resume.map(DrainageCheckpoint::load).transpose().map_err(|e| e.to_string())?,
+    };
+    let d = drain_with(
         &net,
         params,
         DrainageControls { scheme, linear_solver, max_invasions, ..DrainageControls::EXPLICIT },
-        &mut progress,
+        hooks,
     )
     .map_err(|e| e.to_string())?;
     if terminal {

@@ -8,7 +8,8 @@
 //!   [`write_network_vtp`] (ParaView), [`write_invasion_svg`].
 //! - [`drain`]: viscous drainage with explicit (stability limit enforced) or implicit (faer
 //!   Cholesky or MIC(0)-preconditioned CG, [`LinearSolver`])
-//!   pressure updates; the pressure halo.
+//!   pressure updates; the pressure halo. [`drain_with`] adds progress reports and
+//!   checkpoints ([`DrainageCheckpoint`]) from which a run resumes to the same bits.
 //! - [`single_phase_flow`]: steady Darcy/Stokes flow across the network and its permeability.
 //! - [`pattern_features`], [`classify`], [`run_phase_diagram`]: CF/VF classification and the
 //!   Ca*–λ phase diagram (rayon, shards).
@@ -24,6 +25,7 @@
 //! ```
 
 mod arrival_model;
+mod drainage_checkpoint;
 mod error;
 mod fractal_dimension;
 mod huge_pages;
@@ -45,6 +47,10 @@ mod verify_cases;
 mod verify_drainage;
 mod viscous_drainage;
 
+pub use drainage_checkpoint::{
+    CheckpointSolver, DRAINAGE_CHECKPOINT_FORMAT, DRAINAGE_CHECKPOINT_VERSION, DrainageCheckpoint,
+    network_fingerprint,
+};
 pub use error::Error;
 pub use fractal_dimension::{
     FractalFit, box_counting_dimension, box_sizes, mass_radius_dimension, sandbox_dimension,
@@ -71,6 +77,7 @@ pub use single_phase_flow::{SinglePhaseFlow, SinglePhaseFlowSolver, single_phase
 pub use square_lattice::{Injection, SquareLattice};
 pub use verify_cases::verification_cases;
 pub use viscous_drainage::{
-    AUTOMATIC_CHOLESKY_PORES, Drainage, DrainageControls, DrainageEvent, DrainageParameters,
-    DrainageVolumes, LimitPolicy, LinearSolver, PressureScheme, drain, drain_with_progress,
+    AUTOMATIC_CHOLESKY_PORES, Drainage, DrainageControls, DrainageEvent, DrainageHooks,
+    DrainageParameters, DrainageVolumes, LimitPolicy, LinearSolver, PressureScheme, drain,
+    drain_with,
 };

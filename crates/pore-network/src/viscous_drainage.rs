@@ -13,11 +13,16 @@
 //! runs ahead of Q·t every meniscus is held (p_g at the lowest threshold) while the water relaxes.
 
 use crate::arrival_model::{ArrivalModel, model_root};
+use crate::drainage_checkpoint::{
+    CheckpointSolver, DRAINAGE_CHECKPOINT_FORMAT, DRAINAGE_CHECKPOINT_VERSION, DrainageCheckpoint,
+    network_fingerprint, settings,
+};
 use crate::implicit_pressure::ImplicitPressure;
 use crate::pressure_cg::ConjugateGradient;
 use crate::{Error, Network};
 use seep_core::StabilityError;
 use seep_core::{Allowed, require};
+use serde::{Deserialize, Serialize};
 
 /// The physical parameters of a drainage run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -161,7 +166,7 @@ impl DrainageControls {
 }
 
 /// One invaded pore of a drainage run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DrainageEvent {
     /// 1-based invasion number.
     pub step: usize,
@@ -183,7 +188,7 @@ pub struct DrainageEvent {
 /// removed_with_invaded_pores` (what the menisci pushed into the water went out, was stored or
 /// left with invaded pores), and the gas one, [`DrainageVolumes::gas_volume`] = the throat
 /// volume swept by the menisci ([`Drainage::swept_throat_volume`], from the meniscus positions).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct DrainageVolumes {
     /// Water displaced by the moving menisci through the pressure update, Σ q Δt [m³].
     pub injected: f64,
@@ -285,6 +290,14 @@ struct Front {
 }
 
 impl Front {
+    /// The front holding `throats` in this order, of a network with `m` throats.
+    fn from_throats(throats: Vec<u32>, m: usize) -> Self {
+        let mut slot = vec![u32::MAX; m];
+        for (k, &t) in throats.iter().enumerate() {
+            slot[t as usize] = k as u32;
+        }
+        Front { throats, slot }
+    }
     fn insert(&mut self, t: usize) {
         if self.slot[t] == u32::MAX {
             self.slot[t] = self.throats.len() as u32;
@@ -329,16 +342,34 @@ pub fn drain(
     params: DrainageParameters,
     controls: DrainageControls,
 ) -> Result<Drainage, Error> {
-    drain_with_progress(network, params, controls, &mut |_| {})
+    drain_with(network, params, controls, DrainageHooks::default())
 }
 
-/// [`drain`], calling `progress` with each invasion as it happens (for a progress display of
-/// a long run; it cannot change the run).
-pub fn drain_with_progress(
+/// A checkpoint callback of [`DrainageHooks`]: receives the run's state; an error from it
+/// stops the run with that error.
+pub type CheckpointWriter<'a> = &'a mut dyn FnMut(&DrainageCheckpoint) -> Result<(), Error>;
+
+/// What [`drain_with`] does besides the run itself; none of it changes the run's bits.
+#[derive(Default)]
+pub struct DrainageHooks<'a> {
+    /// Called with each invasion as it happens (a progress display).
+    pub progress: Option<&'a mut dyn FnMut(&DrainageEvent)>,
+    /// Every so many steps (the first number, > 0), called with the run's state before the
+    /// next step; an error from it stops the run with that error. Typically
+    /// [`DrainageCheckpoint::save`] to a file.
+    pub checkpoint: Option<(usize, CheckpointWriter<'a>)>,
+    /// Continue from this state (written by a run of the same network, parameters and
+    /// controls: checked) instead of from the start.
+    pub resume: Option<DrainageCheckpoint>,
+}
+
+/// [`drain`] with progress reports, periodic checkpoints and a start from a checkpoint: a run
+/// resumed from any of its checkpoints ends with the same bits as the uninterrupted run.
+pub fn drain_with(
     network: &Network,
     params: DrainageParameters,
     controls: DrainageControls,
-    progress: &mut dyn FnMut(&DrainageEvent),
+    mut hooks: DrainageHooks,
 ) -> Result<Drainage, Error> {
     let p = DrainageParameters::new(
         params.viscosity,
@@ -437,9 +468,79 @@ pub fn drain_with_progress(
         let (a, b) = network.throat_pores(t);
         if gas[a] { b } else { a }
     };
+    let run_settings = settings(&params, &controls);
+    if let Some(c) = hooks.resume.take() {
+        c.check(network, &run_settings)?;
+        match (c.solver, &mut implicit) {
+            (CheckpointSolver::None, None) => {}
+            (CheckpointSolver::ConjugateGradient { iterations, solves }, Some(solver)) => {
+                let mut cg = Box::new(ConjugateGradient::new(network));
+                (cg.iterations, cg.solves) = (iterations, solves);
+                *solver = ImplicitSolver::Iterative(cg);
+            }
+            (CheckpointSolver::Cholesky { factorisations, reuse_iterations }, Some(solver)) => {
+                let mut direct = Box::new(ImplicitPressure::new(network)?);
+                (direct.factorisations, direct.reuse_iterations) =
+                    (factorisations, reuse_iterations);
+                *solver = ImplicitSolver::Direct(direct);
+            }
+            (solver, _) => {
+                return Err(Error::File {
+                    path: "checkpoint".into(),
+                    reason: format!("its solver {solver:?} does not fit this run's scheme"),
+                });
+            }
+        }
+        (gas, pressure, ell) = (c.gas, c.pressure, c.meniscus_length);
+        front = Front::from_throats(c.front, m);
+        water_sum = (0..n).map(|i| water_sum_of(i, &gas)).collect();
+        (volumes, time, steps, p_gas, p_high) =
+            (c.volumes, c.time, c.steps, c.gas_pressure, c.highest_gas_pressure);
+        events = c.events;
+        min_limit = c.min_stability_limit.unwrap_or(f64::INFINITY);
+        (linear_solves, cg_iterations, last_slope) =
+            (c.linear_solves, c.replaced_solver_iterations, c.arrival_slope);
+    }
+    let first_step = steps;
     while !breakthrough && events.len() < controls.max_invasions {
         if front.throats.is_empty() {
             break;
+        }
+        if let Some((every, write)) = hooks.checkpoint.as_mut()
+            && steps > first_step
+            && steps % (*every).max(1) == 0
+        {
+            write(&DrainageCheckpoint {
+                format: DRAINAGE_CHECKPOINT_FORMAT.into(),
+                version: DRAINAGE_CHECKPOINT_VERSION,
+                network: network_fingerprint(network),
+                settings: run_settings.clone(),
+                gas: gas.clone(),
+                pressure: pressure.clone(),
+                meniscus_length: ell.clone(),
+                front: front.throats.clone(),
+                volumes,
+                time,
+                steps,
+                gas_pressure: p_gas,
+                highest_gas_pressure: p_high,
+                events: events.clone(),
+                min_stability_limit: Some(min_limit).filter(|l| l.is_finite()),
+                linear_solves,
+                replaced_solver_iterations: cg_iterations,
+                solver: match &implicit {
+                    None => CheckpointSolver::None,
+                    Some(ImplicitSolver::Iterative(cg)) => CheckpointSolver::ConjugateGradient {
+                        iterations: cg.iterations,
+                        solves: cg.solves,
+                    },
+                    Some(ImplicitSolver::Direct(d)) => CheckpointSolver::Cholesky {
+                        factorisations: d.factorisations,
+                        reuse_iterations: d.reuse_iterations,
+                    },
+                },
+                arrival_slope: last_slope,
+            })?;
         }
         if steps >= controls.max_steps {
             return Err(Error::Stability(StabilityError::Diverged {
@@ -914,7 +1015,9 @@ pub fn drain_with_progress(
                 gas_pressure: p_gas,
                 water_pressure: pressure[i],
             };
-            progress(&event);
+            if let Some(progress) = hooks.progress.as_mut() {
+                progress(&event);
+            }
             events.push(event);
             pressure[i] = p_gas;
             for (_, j) in network.neighbours(i) {

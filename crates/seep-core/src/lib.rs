@@ -16,6 +16,7 @@
 //! ```
 
 mod atomic_write;
+mod bit_hash;
 mod consolidation_series;
 pub mod constants;
 pub mod eos;
@@ -27,6 +28,7 @@ pub mod verification;
 mod verify_cases;
 
 pub use atomic_write::write_atomically;
+pub use bit_hash::BitHash;
 pub use consolidation_series::{
     consolidation_inflow, consolidation_outflow, consolidation_pressure,
 };

@@ -2,8 +2,8 @@
 //! diverges (V13), water volume balances, runs repeat bit for bit on 1 and 2 threads.
 
 use pore_network::{
-    DrainageControls, DrainageParameters, Error, Injection, LimitPolicy, LinearSolver,
-    PressureScheme, SquareLattice, drain, drain_with_progress,
+    DrainageCheckpoint, DrainageControls, DrainageEvent, DrainageHooks, DrainageParameters, Error,
+    Injection, LimitPolicy, LinearSolver, PressureScheme, SquareLattice, drain, drain_with,
 };
 use proptest::prelude::*;
 use seep_core::StabilityError;
@@ -127,12 +127,79 @@ fn progress_sees_every_invasion_in_order_and_changes_nothing() {
         ..DrainageControls::EXPLICIT
     };
     let mut seen = Vec::new();
-    let watched =
-        drain_with_progress(&net, params(1e-2, 21), controls, &mut |e| seen.push(*e)).unwrap();
+    let mut record = |e: &DrainageEvent| seen.push(*e);
+    let hooks = DrainageHooks { progress: Some(&mut record), ..DrainageHooks::default() };
+    let watched = drain_with(&net, params(1e-2, 21), controls, hooks).unwrap();
     let plain = drain(&net, params(1e-2, 21), controls).unwrap();
     assert!(watched.breakthrough && !seen.is_empty());
     assert_eq!(seen, watched.events);
     assert_eq!(watched, plain);
+}
+
+/// Bitwise equality of two runs (pressures and times by their bits, the rest by value).
+fn assert_same_bits(a: &pore_network::Drainage, b: &pore_network::Drainage) {
+    assert_eq!(a, b);
+    assert!(a.pressure.iter().zip(&b.pressure).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(a.events.iter().zip(&b.events).all(|(x, y)| x.time.to_bits() == y.time.to_bits()));
+    assert_eq!(a.time.to_bits(), b.time.to_bits());
+    assert_eq!(a.volumes.injected.to_bits(), b.volumes.injected.to_bits());
+}
+
+#[test]
+fn a_run_resumed_from_any_of_its_checkpoints_ends_with_the_same_bits() {
+    let dir = std::env::temp_dir().join(format!("pore-network-drain-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("checkpoint.json");
+    let net = SquareLattice::report(21, 0.5, Injection::Centre).build(4).unwrap();
+    let implicit = |linear_solver| DrainageControls {
+        scheme: PressureScheme::Implicit { max_step: 1e-9 },
+        linear_solver,
+        ..DrainageControls::EXPLICIT
+    };
+    for (controls, every) in [
+        (explicit(0.9, LimitPolicy::Enforce), 400),
+        (implicit(LinearSolver::ConjugateGradient), 40),
+        (implicit(LinearSolver::Cholesky), 40),
+    ] {
+        let p = params(1e-2, 21);
+        let mut saved = Vec::new();
+        let mut keep = |c: &DrainageCheckpoint| {
+            saved.push(c.clone());
+            Ok(())
+        };
+        let hooks =
+            DrainageHooks { checkpoint: Some((every, &mut keep)), ..DrainageHooks::default() };
+        let straight = drain_with(&net, p, controls, hooks).unwrap();
+        assert_same_bits(&straight, &drain(&net, p, controls).unwrap());
+        assert!(straight.breakthrough && saved.len() >= 3, "{} checkpoints", saved.len());
+        for c in [&saved[0], &saved[saved.len() / 2], &saved[saved.len() - 1]] {
+            assert_eq!(c.steps % every, 0);
+            c.save(&path).unwrap();
+            let read = DrainageCheckpoint::load(&path).unwrap();
+            assert_eq!(&read, c);
+            let hooks = DrainageHooks { resume: Some(read), ..DrainageHooks::default() };
+            assert_same_bits(&drain_with(&net, p, controls, hooks).unwrap(), &straight);
+        }
+        // Another network or other settings are refused.
+        let other = SquareLattice::report(21, 0.5, Injection::Centre).build(5).unwrap();
+        let hooks = DrainageHooks { resume: Some(saved[0].clone()), ..DrainageHooks::default() };
+        let e = drain_with(&other, p, controls, hooks).unwrap_err().to_string();
+        assert!(e.contains("another network"), "{e}");
+        let hooks = DrainageHooks { resume: Some(saved[0].clone()), ..DrainageHooks::default() };
+        let e = drain_with(&net, params(2e-2, 21), controls, hooks).unwrap_err().to_string();
+        assert!(e.contains("other settings"), "{e}");
+        let mut short = saved[0].clone();
+        short.gas.pop();
+        let hooks = DrainageHooks { resume: Some(short), ..DrainageHooks::default() };
+        let e = drain_with(&net, p, controls, hooks).unwrap_err().to_string();
+        assert!(e.contains("array lengths"), "{e}");
+    }
+    // A truncated file is an error naming it, not a panic.
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, &text[..text.len() / 2]).unwrap();
+    let e = DrainageCheckpoint::load(&path).unwrap_err().to_string();
+    assert!(e.contains("checkpoint.json"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// Regression (round 2): a backward-Euler step sized by the old-pressure flow ended short of
