@@ -28,6 +28,7 @@ fn run(args: &[String]) -> Result<String, String> {
         (61usize, 0.3, 1e-3, 1u64, false, false, false);
     let (mut svg, mut vtp, mut csv, mut max_invasions) = (None, None, None, usize::MAX);
     let (mut checkpoint, mut every, mut resume) = (None::<String>, 200usize, None::<String>);
+    let mut every_given = false;
     let mut i = 0;
     while i < args.len() {
         let value = || args.get(i + 1).cloned().ok_or_else(|| format!("{} needs a value", args[i]));
@@ -57,7 +58,10 @@ fn run(args: &[String]) -> Result<String, String> {
             "--vtp" => vtp = Some(value()?),
             "--csv" => csv = Some(value()?),
             "--checkpoint" => checkpoint = Some(value()?),
-            "--checkpoint-every" => every = value()?.parse().map_err(|e| bad(&e))?,
+            "--checkpoint-every" => {
+                every = value()?.parse().map_err(|e| bad(&e))?;
+                every_given = true;
+            }
             "--resume" => resume = Some(value()?),
             other => return Err(format!("unknown argument {other}")),
         }
@@ -94,11 +98,15 @@ fn run(args: &[String]) -> Result<String, String> {
             let _ = std::io::stderr().flush();
         }
     };
+    if checkpoint.is_none() && every_given {
+        return Err("--checkpoint-every needs --checkpoint FILE".into());
+    }
     let mut save = |c: &DrainageCheckpoint| c.save(checkpoint.as_deref().unwrap_or_default());
+    let resumed = resume.as_ref().map(DrainageCheckpoint::load).transpose();
     let hooks = DrainageHooks {
         progress: Some(&mut progress),
         checkpoint: checkpoint.is_some().then_some((every, &mut save as _)),
-        resume: resume.map(DrainageCheckpoint::load).transpose().map_err(|e| e.to_string())?,
+        resume: resumed.map_err(|e| e.to_string())?,
     };
     let d = drain_with(
         &net,
@@ -106,7 +114,10 @@ fn run(args: &[String]) -> Result<String, String> {
         DrainageControls { scheme, linear_solver, max_invasions, ..DrainageControls::EXPLICIT },
         hooks,
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| match &resume {
+        Some(path) => format!("resuming from {path}: {e}"),
+        None => e.to_string(),
+    })?;
     if terminal {
         eprintln!();
     }

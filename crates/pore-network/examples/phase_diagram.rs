@@ -9,8 +9,9 @@
 //! `--seeds` seeds per point (default 1), L = 200 by default. Shard i of n runs points k with
 //! k mod n = i; the CSV rows carry the point index so shards can be concatenated. Each point's
 //! row is also written, as soon as it is done, to `SHARD.csv.points/point-k.csv`; after a
-//! killed or timed-out job, `--resume` runs only the points without a file and writes the same
-//! `SHARD.csv` as an uninterrupted run. On a terminal a progress line counts the points.
+//! killed or timed-out job, `--resume` runs only the points without a file; `SHARD.csv` is then
+//! what the uninterrupted run would have written, apart from the wall-time column of the
+//! points run again. On a terminal a progress line counts the points.
 
 use pore_network::{phase_grid, run_phase_diagram_in, write_atomically};
 use std::io::{IsTerminal, Write as _};
@@ -52,9 +53,12 @@ fn run(args: &[String]) -> Result<String, String> {
     let points = phase_grid(&ca_stars, &disorders, seeds, 1000);
     let points_dir = format!("{out}.points");
     let terminal = std::io::stderr().is_terminal();
+    // Called from worker threads at once: show the most points seen done so far.
+    let most = std::sync::Mutex::new(0);
     let progress = |done: usize, total: usize| {
-        if terminal {
-            eprint!("\rshard {shard}/{shards}: {done}/{total} points");
+        if terminal && let Ok(mut most) = most.lock() {
+            *most = (*most).max(done);
+            eprint!("\rshard {shard}/{shards}: {}/{total} points", *most);
             let _ = std::io::stderr().flush();
         }
     };

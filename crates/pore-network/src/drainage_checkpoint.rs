@@ -128,8 +128,42 @@ impl DrainageCheckpoint {
         if self.gas.len() != n || self.pressure.len() != n || self.meniscus_length.len() != m {
             return refuse("array lengths do not match the network".into());
         }
-        if let Some(&t) = self.front.iter().find(|&&t| t as usize >= m) {
-            return refuse(format!("front throat {t} is not below the throat count {m}"));
+        // The front of a real run: throats with exactly one gas end, each once, with a finite
+        // length left to sweep.
+        let mut seen = vec![false; m];
+        for &t in &self.front {
+            let t = t as usize;
+            if t >= m {
+                return refuse(format!("front throat {t} is not below the throat count {m}"));
+            }
+            let (a, b) = network.throat_pores(t);
+            let ell = self.meniscus_length[t];
+            if seen[t] || self.gas[a] == self.gas[b] || !(ell.is_finite() && ell >= 0.0) {
+                return refuse(format!(
+                    "front throat {t} is listed twice, does not join gas to water, or has \
+                     meniscus length {ell:e} m"
+                ));
+            }
+            seen[t] = true;
+        }
+        if let Some(i) = self.pressure.iter().position(|p| !p.is_finite()) {
+            return refuse(format!("pressure of pore {i} is {:e} Pa", self.pressure[i]));
+        }
+        // Counters beyond any real run (they would overflow the run's arithmetic).
+        let counters = match self.solver {
+            CheckpointSolver::None => [0, 0],
+            CheckpointSolver::ConjugateGradient { iterations, solves } => [iterations, solves],
+            CheckpointSolver::Cholesky { factorisations, reuse_iterations } => {
+                [factorisations, reuse_iterations]
+            }
+        };
+        let bound = 1usize << 48;
+        if [self.steps, self.linear_solves, self.replaced_solver_iterations, self.events.len()]
+            .iter()
+            .chain(&counters)
+            .any(|&c| c > bound)
+        {
+            return refuse(format!("a step or solver counter exceeds {bound}"));
         }
         Ok(())
     }

@@ -158,9 +158,11 @@ impl PhaseResult {
 /// `dir/point-k.csv` as soon as it finishes (temporary file and rename, so a killed run leaves
 /// only whole rows). With `resume`, a point whose file exists is read back instead of run,
 /// after checking that the row is this point's (index, λ, Ca*, Ca — which carries L — and
-/// seed). `progress(done, total)` is called as each point of the shard is settled. Returns the
-/// shard's CSV (header and rows in point order): a resumed run returns the same bytes as one
-/// that was never interrupted.
+/// seed) and has the header's column count. `progress(done, total)` is called as each point of
+/// the shard is settled — from rayon's worker threads, possibly at once, so `done` may arrive
+/// out of order. Returns the shard's CSV (header and rows in point order): a resumed run
+/// returns the same bytes as the interrupted one would have, apart from the wall times of the
+/// points it ran again (the last column; two runs never agree there).
 pub fn run_phase_diagram_in(
     dir: &Path,
     size: usize,
@@ -188,13 +190,17 @@ pub fn run_phase_diagram_in(
                     reason: e.to_string(),
                 })?;
                 let row = text.trim_end().to_string();
-                if row.strip_prefix(key.as_str()).is_none_or(|rest| !rest.starts_with(',')) {
+                let columns = PHASE_CSV_HEADER.split(',').count();
+                if row.contains('\n')
+                    || row.split(',').count() != columns
+                    || row.strip_prefix(key.as_str()).is_none_or(|rest| !rest.starts_with(','))
+                {
                     return Err(Error::File {
                         path: path.display().to_string(),
                         reason: format!(
-                            "holds another point's row (expected it to start with `{key},`): \
-                             it was written by another grid or size; remove it or use another \
-                             directory"
+                            "holds another point's row (expected one line of {columns} columns \
+                             starting with `{key},`): it was written by another grid or size, \
+                             or damaged; remove it or use another directory"
                         ),
                     });
                 }

@@ -354,8 +354,8 @@ pub type CheckpointWriter<'a> = &'a mut dyn FnMut(&DrainageCheckpoint) -> Result
 pub struct DrainageHooks<'a> {
     /// Called with each invasion as it happens (a progress display).
     pub progress: Option<&'a mut dyn FnMut(&DrainageEvent)>,
-    /// Every so many steps (the first number, > 0), called with the run's state before the
-    /// next step; an error from it stops the run with that error. Typically
+    /// Every so many steps (the first number, > 0, else an error), called with the run's state
+    /// before the next step; an error from it stops the run with that error. Typically
     /// [`DrainageCheckpoint::save`] to a file.
     pub checkpoint: Option<(usize, CheckpointWriter<'a>)>,
     /// Continue from this state (written by a run of the same network, parameters and
@@ -468,28 +468,50 @@ pub fn drain_with(
         let (a, b) = network.throat_pores(t);
         if gas[a] { b } else { a }
     };
+    if let Some((every, _)) = &hooks.checkpoint {
+        require("checkpoint interval", *every as f64, "steps", Allowed::POSITIVE)?;
+    }
     let run_settings = settings(&params, &controls);
     if let Some(c) = hooks.resume.take() {
         c.check(network, &run_settings)?;
+        // The solver this run built, unless the checkpoint was taken after the automatic
+        // switch from CG to Cholesky.
+        let fits = match (&c.solver, &implicit) {
+            (CheckpointSolver::None, None)
+            | (CheckpointSolver::ConjugateGradient { .. }, Some(ImplicitSolver::Iterative(_)))
+            | (CheckpointSolver::Cholesky { .. }, Some(ImplicitSolver::Direct(_))) => true,
+            (CheckpointSolver::Cholesky { .. }, Some(ImplicitSolver::Iterative(_))) => {
+                controls.linear_solver == LinearSolver::Automatic
+            }
+            _ => false,
+        };
+        if !fits {
+            return Err(Error::File {
+                path: "checkpoint".into(),
+                reason: format!(
+                    "its solver {:?} does not fit this run's scheme and linear solver",
+                    c.solver
+                ),
+            });
+        }
+        if let (CheckpointSolver::Cholesky { .. }, Some(solver @ ImplicitSolver::Iterative(_))) =
+            (c.solver, &mut implicit)
+        {
+            *solver = ImplicitSolver::Direct(Box::new(ImplicitPressure::new(network)?));
+        }
         match (c.solver, &mut implicit) {
-            (CheckpointSolver::None, None) => {}
-            (CheckpointSolver::ConjugateGradient { iterations, solves }, Some(solver)) => {
-                let mut cg = Box::new(ConjugateGradient::new(network));
-                (cg.iterations, cg.solves) = (iterations, solves);
-                *solver = ImplicitSolver::Iterative(cg);
-            }
-            (CheckpointSolver::Cholesky { factorisations, reuse_iterations }, Some(solver)) => {
-                let mut direct = Box::new(ImplicitPressure::new(network)?);
+            (
+                CheckpointSolver::ConjugateGradient { iterations, solves },
+                Some(ImplicitSolver::Iterative(cg)),
+            ) => (cg.iterations, cg.solves) = (iterations, solves),
+            (
+                CheckpointSolver::Cholesky { factorisations, reuse_iterations },
+                Some(ImplicitSolver::Direct(direct)),
+            ) => {
                 (direct.factorisations, direct.reuse_iterations) =
-                    (factorisations, reuse_iterations);
-                *solver = ImplicitSolver::Direct(direct);
+                    (factorisations, reuse_iterations)
             }
-            (solver, _) => {
-                return Err(Error::File {
-                    path: "checkpoint".into(),
-                    reason: format!("its solver {solver:?} does not fit this run's scheme"),
-                });
-            }
+            _ => {}
         }
         (gas, pressure, ell) = (c.gas, c.pressure, c.meniscus_length);
         front = Front::from_throats(c.front, m);
@@ -508,7 +530,7 @@ pub fn drain_with(
         }
         if let Some((every, write)) = hooks.checkpoint.as_mut()
             && steps > first_step
-            && steps % (*every).max(1) == 0
+            && steps % *every == 0
         {
             write(&DrainageCheckpoint {
                 format: DRAINAGE_CHECKPOINT_FORMAT.into(),
@@ -786,7 +808,11 @@ pub fn drain_with(
                         let weight = if weight.is_finite() { weight } else { 0.0 };
                         for (x, earlier) in solution.iter_mut().zip(earlier_solution.iter_mut()) {
                             let last = *x;
-                            *x = last + weight * (last - *earlier);
+                            // With weight 0 (the second trial) the last step's `earlier` is not
+                            // read, so a step never depends on the one before through it.
+                            if weight != 0.0 {
+                                *x = last + weight * (last - *earlier);
+                            }
                             *earlier = last;
                         }
                         earlier_at = Some(at);

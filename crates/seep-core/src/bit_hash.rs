@@ -43,13 +43,13 @@ mod tests {
 
     #[test]
     fn matches_the_published_fnv1a_vectors_and_sees_every_bit() {
-        // FNV-1a 64 of the empty input is the offset basis; of the single byte 'a' (0x61) it
-        // is 0xaf63dc4c8601ec8c (the FNV reference test vectors).
+        // FNV-1a 64 of the empty input is the offset basis (FNV reference vectors); of the
+        // eight bytes 61 00 … 00 (u64 0x61, little-endian) it is 0x6926124a7b1433c4
+        // (computed byte by byte from the FNV-1a definition, outside this code).
         assert_eq!(BitHash::new().finish(), 0xcbf2_9ce4_8422_2325);
-        let mut h = BitHash(0xcbf2_9ce4_8422_2325);
-        h.0 ^= 0x61;
-        h.0 = h.0.wrapping_mul(0x0100_0000_01b3);
-        assert_eq!(h.finish(), 0xaf63_dc4c_8601_ec8c);
+        let mut h = BitHash::new();
+        h.u64(0x61);
+        assert_eq!(h.finish(), 0x6926_124a_7b14_33c4);
         let hash = |v: f64| {
             let mut h = BitHash::new();
             h.f64(v);

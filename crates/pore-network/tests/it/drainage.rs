@@ -1,9 +1,11 @@
 //! Viscous drainage: bad parameters are errors, the explicit limit is enforced and its breach
-//! diverges (V13), water volume balances, runs repeat bit for bit on 1 and 2 threads.
+//! diverges (V13), water volume balances, runs repeat bit for bit on 1 and 2 threads and resume
+//! from their checkpoints to the same bits.
 
 use pore_network::{
-    DrainageCheckpoint, DrainageControls, DrainageEvent, DrainageHooks, DrainageParameters, Error,
-    Injection, LimitPolicy, LinearSolver, PressureScheme, SquareLattice, drain, drain_with,
+    CheckpointSolver, DrainageCheckpoint, DrainageControls, DrainageEvent, DrainageHooks,
+    DrainageParameters, Error, Injection, LimitPolicy, LinearSolver, PressureScheme, SquareLattice,
+    drain, drain_with,
 };
 use proptest::prelude::*;
 use seep_core::StabilityError;
@@ -200,6 +202,92 @@ fn a_run_resumed_from_any_of_its_checkpoints_ends_with_the_same_bits() {
     let e = DrainageCheckpoint::load(&path).unwrap_err().to_string();
     assert!(e.contains("checkpoint.json"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_run_resumed_across_the_automatic_switch_to_cholesky_ends_with_the_same_bits() {
+    // L = 61 has more pores than `AUTOMATIC_CHOLESKY_PORES`: the automatic solver starts with
+    // CG and, at Ca = 1e-5, switches to Cholesky between two checkpoints.
+    let net = SquareLattice::report(61, 0.5, Injection::Centre).build(4).unwrap();
+    let (p, every) = (params(1e-5, 61), 20);
+    let controls = DrainageControls {
+        scheme: PressureScheme::Implicit { max_step: 1.0 },
+        max_invasions: 300,
+        ..DrainageControls::EXPLICIT
+    };
+    let mut saved = Vec::new();
+    let mut keep = |c: &DrainageCheckpoint| {
+        saved.push(c.clone());
+        Ok(())
+    };
+    let hooks = DrainageHooks { checkpoint: Some((every, &mut keep)), ..DrainageHooks::default() };
+    let straight = drain_with(&net, p, controls, hooks).unwrap();
+    let switched = saved
+        .iter()
+        .position(|c| matches!(c.solver, CheckpointSolver::Cholesky { .. }))
+        .expect("the automatic solver switches to Cholesky");
+    assert!(switched > 0 && matches!(saved[0].solver, CheckpointSolver::ConjugateGradient { .. }));
+    for c in [&saved[switched - 1], &saved[switched]] {
+        let hooks = DrainageHooks { resume: Some(c.clone()), ..DrainageHooks::default() };
+        assert_same_bits(&drain_with(&net, p, controls, hooks).unwrap(), &straight);
+    }
+}
+
+#[test]
+fn crafted_checkpoints_are_errors_not_panics_or_other_runs() {
+    let net = SquareLattice::report(21, 0.5, Injection::Centre).build(4).unwrap();
+    let p = params(1e-2, 21);
+    let controls = DrainageControls {
+        scheme: PressureScheme::Implicit { max_step: 1e-9 },
+        linear_solver: LinearSolver::ConjugateGradient,
+        ..DrainageControls::EXPLICIT
+    };
+    let mut saved = Vec::new();
+    let mut keep = |c: &DrainageCheckpoint| {
+        saved.push(c.clone());
+        Ok(())
+    };
+    let hooks = DrainageHooks { checkpoint: Some((40, &mut keep)), ..DrainageHooks::default() };
+    drain_with(&net, p, controls, hooks).unwrap();
+    let good = saved[0].clone();
+    let water = (0..net.throat_count())
+        .find(|&t| {
+            let (a, b) = net.throat_pores(t);
+            !good.gas[a] && !good.gas[b]
+        })
+        .unwrap() as u32;
+    type Craft = Box<dyn Fn(&mut DrainageCheckpoint)>;
+    let crafted: Vec<(&str, Craft)> = vec![
+        ("listed twice", Box::new(|c| c.front.push(c.front[0]))),
+        ("does not join gas to water", Box::new(move |c| c.front.push(water))),
+        ("meniscus length", Box::new(|c| c.meniscus_length[c.front[0] as usize] = f64::NAN)),
+        ("pressure of pore", Box::new(|c| c.pressure[3] = f64::INFINITY)),
+        ("counter exceeds", Box::new(|c| c.linear_solves = usize::MAX)),
+        (
+            "counter exceeds",
+            Box::new(|c| {
+                c.solver = CheckpointSolver::ConjugateGradient { iterations: usize::MAX, solves: 1 }
+            }),
+        ),
+        (
+            "does not fit",
+            Box::new(|c| {
+                c.solver = CheckpointSolver::Cholesky { factorisations: 1, reuse_iterations: 0 }
+            }),
+        ),
+        ("does not fit", Box::new(|c| c.solver = CheckpointSolver::None)),
+    ];
+    for (expected, craft) in &crafted {
+        let mut c = good.clone();
+        craft(&mut c);
+        let hooks = DrainageHooks { resume: Some(c), ..DrainageHooks::default() };
+        let e = drain_with(&net, p, controls, hooks).unwrap_err().to_string();
+        assert!(e.contains(expected), "expected `{expected}` in: {e}");
+    }
+    let mut never = |_: &DrainageCheckpoint| Ok(());
+    let hooks = DrainageHooks { checkpoint: Some((0, &mut never)), ..DrainageHooks::default() };
+    let e = drain_with(&net, p, controls, hooks).unwrap_err().to_string();
+    assert!(e.contains("checkpoint interval"), "{e}");
 }
 
 /// Regression (round 2): a backward-Euler step sized by the old-pressure flow ended short of
