@@ -149,6 +149,28 @@ impl DrainageCheckpoint {
         if let Some(i) = self.pressure.iter().position(|p| !p.is_finite()) {
             return refuse(format!("pressure of pore {i} is {:e} Pa", self.pressure[i]));
         }
+        let v = &self.volumes;
+        let scalars = [
+            ("time", self.time),
+            ("gas_pressure", self.gas_pressure),
+            ("highest_gas_pressure", self.highest_gas_pressure),
+            ("arrival_slope", self.arrival_slope),
+            ("min_stability_limit", self.min_stability_limit.unwrap_or(1.0)),
+            ("volumes.injected", v.injected),
+            ("volumes.arrival_slivers", v.arrival_slivers),
+            ("volumes.outflow", v.outflow),
+            ("volumes.stored", v.stored),
+            ("volumes.removed_with_invaded_pores", v.removed_with_invaded_pores),
+        ];
+        if let Some((name, value)) = scalars.iter().find(|(_, x)| !x.is_finite()) {
+            return refuse(format!("`{name}` is {value:e}"));
+        }
+        if self.time < 0.0 || self.arrival_slope <= 0.0 {
+            return refuse(format!(
+                "`time` {:e} s must be ≥ 0 and `arrival_slope` {:e} > 0",
+                self.time, self.arrival_slope
+            ));
+        }
         // Counters beyond any real run (they would overflow the run's arithmetic).
         let counters = match self.solver {
             CheckpointSolver::None => [0, 0],

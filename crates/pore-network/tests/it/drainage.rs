@@ -262,6 +262,9 @@ fn crafted_checkpoints_are_errors_not_panics_or_other_runs() {
         ("does not join gas to water", Box::new(move |c| c.front.push(water))),
         ("meniscus length", Box::new(|c| c.meniscus_length[c.front[0] as usize] = f64::NAN)),
         ("pressure of pore", Box::new(|c| c.pressure[3] = f64::INFINITY)),
+        ("`time`", Box::new(|c| c.time = f64::NAN)),
+        ("`volumes.outflow`", Box::new(|c| c.volumes.outflow = f64::NEG_INFINITY)),
+        ("`arrival_slope`", Box::new(|c| c.arrival_slope = 0.0)),
         ("counter exceeds", Box::new(|c| c.linear_solves = usize::MAX)),
         (
             "counter exceeds",
