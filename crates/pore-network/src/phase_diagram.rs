@@ -110,15 +110,18 @@ pub fn run_phase_diagram(
     shard: usize,
     shards: usize,
 ) -> Result<Vec<PhaseResult>, Error> {
+    shard_points(points.len(), shard, shards)?
+        .into_par_iter()
+        .map(|k| run_phase_point(size, points[k]))
+        .collect()
+}
+
+/// The indices of shard `shard` of `shards` among `count` points: k with k mod shards = shard.
+fn shard_points(count: usize, shard: usize, shards: usize) -> Result<Vec<usize>, Error> {
     if shards == 0 || shard >= shards {
         return Err(Error::field("shard", format!("shard {shard} of {shards} does not exist")));
     }
-    points
-        .par_iter()
-        .enumerate()
-        .filter(|(k, _)| k % shards == shard)
-        .map(|(_, &p)| run_phase_point(size, p))
-        .collect()
+    Ok((shard..count).step_by(shards).collect())
 }
 
 /// The header of the phase-diagram CSV ([`PhaseResult::csv_row`]).
@@ -171,12 +174,9 @@ pub fn run_phase_diagram_in(
     resume: bool,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<String, Error> {
-    if shards == 0 || shard >= shards {
-        return Err(Error::field("shard", format!("shard {shard} of {shards} does not exist")));
-    }
+    let mine = shard_points(points.len(), shard, shards)?;
     std::fs::create_dir_all(dir)
         .map_err(|e| Error::File { path: dir.display().to_string(), reason: e.to_string() })?;
-    let mine: Vec<usize> = (0..points.len()).filter(|k| k % shards == shard).collect();
     let done = AtomicUsize::new(0);
     let rows: Vec<String> = mine
         .par_iter()

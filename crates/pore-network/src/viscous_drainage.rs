@@ -474,44 +474,34 @@ pub fn drain_with(
     let run_settings = settings(&params, &controls);
     if let Some(c) = hooks.resume.take() {
         c.check(network, &run_settings)?;
-        // The solver this run built, unless the checkpoint was taken after the automatic
-        // switch from CG to Cholesky.
-        let fits = match (&c.solver, &implicit) {
-            (CheckpointSolver::None, None)
-            | (CheckpointSolver::ConjugateGradient { .. }, Some(ImplicitSolver::Iterative(_)))
-            | (CheckpointSolver::Cholesky { .. }, Some(ImplicitSolver::Direct(_))) => true,
-            (CheckpointSolver::Cholesky { .. }, Some(ImplicitSolver::Iterative(_))) => {
-                controls.linear_solver == LinearSolver::Automatic
-            }
-            _ => false,
-        };
-        if !fits {
-            return Err(Error::File {
-                path: "checkpoint".into(),
-                reason: format!(
-                    "its solver {:?} does not fit this run's scheme and linear solver",
-                    c.solver
-                ),
-            });
-        }
-        if let (CheckpointSolver::Cholesky { .. }, Some(solver @ ImplicitSolver::Iterative(_))) =
-            (c.solver, &mut implicit)
-        {
-            *solver = ImplicitSolver::Direct(Box::new(ImplicitPressure::new(network)?));
-        }
+        // The solver this run built gets the checkpoint's counters; a Cholesky checkpoint of
+        // an automatic run taken after its switch from CG replaces the CG it built.
+        let automatic = controls.linear_solver == LinearSolver::Automatic;
         match (c.solver, &mut implicit) {
+            (CheckpointSolver::None, None) => {}
             (
                 CheckpointSolver::ConjugateGradient { iterations, solves },
                 Some(ImplicitSolver::Iterative(cg)),
             ) => (cg.iterations, cg.solves) = (iterations, solves),
-            (
-                CheckpointSolver::Cholesky { factorisations, reuse_iterations },
-                Some(ImplicitSolver::Direct(direct)),
-            ) => {
-                (direct.factorisations, direct.reuse_iterations) =
-                    (factorisations, reuse_iterations)
+            (CheckpointSolver::Cholesky { factorisations, reuse_iterations }, Some(solver))
+                if automatic || matches!(solver, ImplicitSolver::Direct(_)) =>
+            {
+                if let ImplicitSolver::Iterative(_) = solver {
+                    *solver = ImplicitSolver::Direct(Box::new(ImplicitPressure::new(network)?));
+                }
+                if let ImplicitSolver::Direct(direct) = solver {
+                    (direct.factorisations, direct.reuse_iterations) =
+                        (factorisations, reuse_iterations);
+                }
             }
-            _ => {}
+            (solver, _) => {
+                return Err(Error::File {
+                    path: "checkpoint".into(),
+                    reason: format!(
+                        "its solver {solver:?} does not fit this run's scheme and linear solver"
+                    ),
+                });
+            }
         }
         (gas, pressure, ell) = (c.gas, c.pressure, c.meniscus_length);
         front = Front::from_throats(c.front, m);
