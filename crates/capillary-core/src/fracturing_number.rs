@@ -10,16 +10,20 @@ use crate::entry_pressure::check_surface_tension;
 use crate::error::{Error, finite_positive};
 use seep_core::{Allowed, require};
 
-fn check_friction(friction_coefficient: f64) -> Result<f64, Error> {
+pub(crate) fn check_friction(friction_coefficient: f64) -> Result<f64, Error> {
     Ok(require("friction_coefficient", friction_coefficient, "-", Allowed::POSITIVE)?)
 }
 
-fn check_weight(confining_weight: f64) -> Result<f64, Error> {
+pub(crate) fn check_weight(confining_weight: f64) -> Result<f64, Error> {
     Ok(require("confining_weight", confining_weight, "N", Allowed::POSITIVE)?)
 }
 
-fn check_length(system_length: f64) -> Result<f64, Error> {
+pub(crate) fn check_length(system_length: f64) -> Result<f64, Error> {
     Ok(require("system_length", system_length, "m", Allowed::POSITIVE)?)
+}
+
+pub(crate) fn check_youngs_modulus(youngs_modulus: f64) -> Result<f64, Error> {
+    Ok(require("youngs_modulus", youngs_modulus, "Pa", Allowed::POSITIVE)?)
 }
 
 /// Eq 46: fracturing number of a deformable lattice, N_f = γ/(λ a E* ε0^½), the ratio of the
@@ -69,7 +73,7 @@ pub fn elastic_to_friction_ratio(
     confining_weight: f64,
 ) -> Result<f64, Error> {
     let lambda = check_disorder(disorder)?;
-    let e = require("youngs_modulus", youngs_modulus, "Pa", Allowed::POSITIVE)?;
+    let e = check_youngs_modulus(youngs_modulus)?;
     let l = check_length(system_length)?;
     let mu_f = check_friction(friction_coefficient)?;
     let w = check_weight(confining_weight)?;

@@ -23,11 +23,13 @@ mod buoyant_mobilisation;
 mod capillary_number;
 mod conductance;
 mod cylindrical_throat;
+mod drainage_regime;
 mod effective_compressibility;
 mod entry_pressure;
 mod error;
 mod fig87_as_printed;
 mod fracturing_number;
+mod granular_regime;
 mod lefm;
 mod throat_geometry;
 mod throat_quadrature;
@@ -45,6 +47,10 @@ pub use cylindrical_throat::{
     cylindrical_throat_area, cylindrical_throat_conductance, cylindrical_throat_flow_rate,
     cylindrical_throat_permeability,
 };
+pub use drainage_regime::{
+    DrainageClassification, DrainageRegime, FRACTURING_BOUNDARY, TRANSITION_BAND,
+    VISCOUS_FINGERING_BOUNDARY, classify_drainage,
+};
 pub use effective_compressibility::effective_compressibility;
 pub use entry_pressure::{
     CONTACT_THROAT_RATIO, THREE_SPHERE_THROAT_RATIO, collapsed_entry_pressure,
@@ -55,6 +61,10 @@ pub use error::Error;
 pub use fracturing_number::{
     critical_particle_diameter, elastic_to_friction_ratio, fracturing_number_deformable,
     fracturing_number_frictional,
+};
+pub use granular_regime::{
+    BED_THICKNESS_IN_DIAMETERS, FRICTIONAL_SLIDING_MIN_RATIO, FluidPair, GrainMaterial,
+    GranularExperiment, GranularGroups, GranularPrediction, GranularSetup, MILLILITRE_PER_MINUTE,
 };
 pub use lefm::{lefm_capillary_opening_overpressure, lefm_opening_overpressure};
 pub use throat_geometry::ThroatGeometry;

@@ -3,6 +3,7 @@
 mod entry_pressure_slope;
 mod eq15_contact_limit;
 mod fig89_groups;
+mod holtzman_2012_bead_regimes;
 mod throat_geometry_vs_quadrature;
 
 use seep_core::verification::Case;
@@ -41,6 +42,12 @@ pub fn verification_cases() -> Vec<Case> {
             spec_id: "CAP-4",
             in_quick: true,
             run: fig89_groups::run,
+        },
+        Case {
+            name: "capillary-core/holtzman-2012-bead-regimes",
+            spec_id: "CAP-5",
+            in_quick: true,
+            run: holtzman_2012_bead_regimes::run,
         },
     ]
 }
