@@ -31,6 +31,12 @@ pub enum Error {
         /// What went wrong.
         reason: String,
     },
+    /// An error from seep-core (a gas equation of state).
+    #[error(transparent)]
+    Core(#[from] seep_core::Error),
+    /// An error from hydrate-kinetics (equilibrium curve, dissociation rate, gas EOS).
+    #[error(transparent)]
+    Hydrate(#[from] hydrate_kinetics::Error),
     /// An explicit scheme refused a step or diverged.
     #[error(transparent)]
     Stability(#[from] seep_core::StabilityError),

@@ -28,7 +28,9 @@ mod arrival_model;
 mod drainage_checkpoint;
 mod error;
 mod fractal_dimension;
+mod front;
 mod huge_pages;
+mod hydrate_dissociation;
 mod implicit_pressure;
 mod invasion_output;
 mod invasion_percolation;
@@ -54,6 +56,10 @@ pub use drainage_checkpoint::{
 pub use error::Error;
 pub use fractal_dimension::{
     FractalFit, box_counting_dimension, box_sizes, mass_radius_dimension, sandbox_dimension,
+};
+pub use hydrate_dissociation::{
+    Dissociation, DissociationControls, DissociationEvent, DissociationParameters,
+    DissociationPhysics, DissociationRecord, dissociate, partially_drained,
 };
 pub use invasion_output::{
     capillary_pressure_saturation_csv, invasion_csv, invasion_svg, network_vtp, pressure_svg,

@@ -17,6 +17,7 @@ use crate::drainage_checkpoint::{
     CheckpointSolver, DRAINAGE_CHECKPOINT_FORMAT, DRAINAGE_CHECKPOINT_VERSION, DrainageCheckpoint,
     network_fingerprint, settings,
 };
+use crate::front::Front;
 use crate::implicit_pressure::ImplicitPressure;
 use crate::pressure_cg::ConjugateGradient;
 use crate::{Error, Network};
@@ -284,38 +285,6 @@ const BRACKET_MARGIN: f64 = 100.0;
 /// fraction of the last one's.
 const MODEL_GAIN: f64 = 0.1;
 
-struct Front {
-    throats: Vec<u32>,
-    slot: Vec<u32>,
-}
-
-impl Front {
-    /// The front holding `throats` in this order, of a network with `m` throats.
-    fn from_throats(throats: Vec<u32>, m: usize) -> Self {
-        let mut slot = vec![u32::MAX; m];
-        for (k, &t) in throats.iter().enumerate() {
-            slot[t as usize] = k as u32;
-        }
-        Front { throats, slot }
-    }
-    fn insert(&mut self, t: usize) {
-        if self.slot[t] == u32::MAX {
-            self.slot[t] = self.throats.len() as u32;
-            self.throats.push(t as u32);
-        }
-    }
-    fn remove(&mut self, t: usize) {
-        let k = self.slot[t];
-        if k != u32::MAX {
-            self.throats.swap_remove(k as usize);
-            if let Some(&moved) = self.throats.get(k as usize) {
-                self.slot[moved as usize] = k;
-            }
-            self.slot[t] = u32::MAX;
-        }
-    }
-}
-
 /// Eq (one-pore model of a backward-Euler arrival): a meniscus of conductance `g` with `volume`
 /// = Aℓ left, into a pore of storage S = c_t V whose water neighbours keep their old pressures,
 /// has u(Δt) = (S/Δt u_o + g_tot P + R)/(S/Δt + C) and arrives when g Δt (P − u(Δt)) = volume:
@@ -399,7 +368,7 @@ pub fn drain_with(
     let fixed: Vec<bool> = (0..n).map(|i| network.is_outlet(i)).collect();
     let mut pressure = vec![p0; n];
     let mut ell: Vec<f64> = network.data().throat_length.clone();
-    let mut front = Front { throats: Vec::new(), slot: vec![u32::MAX; m] };
+    let mut front = Front::from_throats(Vec::new(), m);
     // The throats from a free pore to a fixed one (throat, free pore, fixed pore): the
     // outflow through the drained boundary.
     let boundary_throats: Vec<(usize, usize, usize)> = (0..m)
