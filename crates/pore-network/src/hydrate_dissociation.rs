@@ -5,7 +5,7 @@
 //! invades a neighbouring water pore through throat t once p_g − p_w > 2γ/r_t, its meniscus then
 //! advancing as in viscous drainage (ℓ ← ℓ − (q/A)Δt, q = (Ak/μ)(p_g − p_w)/ℓ); clusters that
 //! touch merge; water pressures follow the drainage model's pore balance (Eq 45's c_t = a/γ),
-//! here by backward Euler; the outlet (boundary) pores stay at p0.
+//! here by backward Euler (faer sparse Cholesky); the outlet (boundary) pores stay at p0.
 //!
 //! Bookkeeping where the report is silent (`docs/pore-network.md`, "Hydrate dissociation"):
 //! - a hydrate pore holds its crystal (`hydrate_fraction` of the pore), the water the crystal
@@ -26,7 +26,7 @@
 //! pressure transient (t_p) is resolved and the slow build-up (t_d) is crossed in few steps.
 
 use crate::front::Front;
-use crate::pressure_cg::ConjugateGradient;
+use crate::implicit_pressure::ImplicitPressure;
 use crate::union_find::UnionFind;
 use crate::{Error, Network, NetworkData};
 use hydrate_kinetics::{EquilibriumCurve, KimBishnoi};
@@ -75,6 +75,10 @@ pub struct DissociationControls {
     pub max_step: f64,
     /// Give up (error) after this many steps.
     pub max_steps: usize,
+    /// Stop once nothing dissociates any more and no meniscus is driven, without waiting for
+    /// the water to come to rest: the peak overpressure is then final (without dissociation
+    /// the gas pressures can only fall).
+    pub stop_when_dissociated: bool,
 }
 
 /// The state at the start of one step.
@@ -138,14 +142,17 @@ pub struct Dissociation {
     pub buildup_times: Vec<f64>,
     /// Whether gas reached an outlet pore (the run stops there).
     pub breakthrough: bool,
-    /// Whether the run came to rest: every crystal used up or at P_eq, no meniscus moving and
-    /// the water relaxed (otherwise it stopped at `duration`).
+    /// Whether the run came to rest: every crystal used up or at P_eq, no meniscus driven and
+    /// (unless `stop_when_dissociated`) the water at rest; otherwise it stopped at `duration`.
     pub finished: bool,
     /// Simulated time [s].
     pub time: f64,
     /// Time steps taken.
     pub steps: usize,
-    /// Conjugate-gradient iterations over the run.
+    /// Numeric Cholesky factorisations of the water-pressure system (faer, one symbolic
+    /// factorisation per run).
+    pub factorisations: usize,
+    /// Iterations of the solves preconditioned by an earlier factorisation.
     pub solver_iterations: usize,
     /// Throat volume taken at once when a meniscus had at most `ARRIVAL_SNAP` of its throat
     /// left [m³].
@@ -213,11 +220,13 @@ const VOLUME_FRACTION: f64 = 0.02;
 const ARRIVAL_SNAP: f64 = 1e-6;
 /// Dissociation keeps every cluster at or below (1 − this) P_eq [-].
 const EQUILIBRIUM_MARGIN: f64 = 1e-9;
-/// The water counts as relaxed when no pore is further than this from p0 [Pa].
+/// The water counts as at rest when no pore pressure changed by more than this in the last
+/// step (water cut off from the outlet keeps its overpressure) [Pa].
 const RELAXED: f64 = 1e-6;
-/// CG tolerances relative to Σ|rhs| (as in drainage).
-const CG_RELATIVE_TOLERANCE: f64 = 1e-10;
-const CG_BALANCE_TOLERANCE: f64 = 1e-14;
+/// Tolerances of a solve preconditioned by an earlier factorisation, relative to Σ|rhs| (as in
+/// drainage).
+const SOLVE_RELATIVE_TOLERANCE: f64 = 1e-10;
+const SOLVE_BALANCE_TOLERANCE: f64 = 1e-14;
 
 /// `network` with every throat that touches an outlet pore narrowed so that its permeability k
 /// and area A are both `reduction` times smaller (aperture ÷ √reduction): the report's partially
@@ -363,7 +372,7 @@ pub fn dissociate(
     let mut water_sum: Vec<f64> = (0..n).map(|i| water_sum_of(i, &gas)).collect();
     // Water overpressure u = p − p0 (0 on the outlet pores; unused on gas pores).
     let mut u = vec![0.0; n];
-    let mut cg = ConjugateGradient::new(network);
+    let mut direct = ImplicitPressure::new(network)?;
     let mut couplings_stale = true;
     let (mut diagonal, mut rhs, mut solution) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let (mut extra_d, mut extra_b) = (vec![0.0; n], vec![0.0; n]);
@@ -390,6 +399,8 @@ pub fn dissociate(
     let mut tracked_was_moving = false;
     let (mut breakthrough, mut finished, mut snapped_volume) = (false, false, 0.0);
     let mut stranded_water = 0.0;
+    // The largest water-pressure change of the last step (∞ before the first) [Pa].
+    let mut largest_change = f64::INFINITY;
     let mut start_methane = None;
     // The highest gas overpressure so far: the water's maximum principle bound [Pa].
     let mut highest = 0.0f64;
@@ -418,6 +429,8 @@ pub fn dissociate(
         // 2. Moving menisci; the margin of the others.
         active.clear();
         let mut nearest = (f64::INFINITY, f64::NAN);
+        // Whether a meniscus is driven past its threshold (not only held at it).
+        let mut driven = false;
         for &t in &front.throats {
             let t = t as usize;
             let (a, b) = network.throat_pores(t);
@@ -428,6 +441,7 @@ pub fn dissociate(
                 nearest = (shortfall, p0 + u[i]);
             }
             // At its threshold to within HOLD_FRACTION, a meniscus moves (or is held).
+            driven |= shortfall < 0.0;
             if shortfall <= HOLD_FRACTION * network.entry_pressure(t) {
                 active.push((t, i, r, conductance[t] / ell[t]));
             } else {
@@ -473,7 +487,10 @@ pub fn dissociate(
             }
         }
         tracked_was_moving = tracked_moving;
-        if active.is_empty() && largest_u <= RELAXED && roots.iter().all(|&r| rate[r] == 0.0) {
+        // At rest: no dissociation, the water relaxed, and no meniscus driven (one held at its
+        // threshold without gas supply stays).
+        let water_at_rest = controls.stop_when_dissociated || largest_change <= RELAXED;
+        if !driven && water_at_rest && roots.iter().all(|&r| rate[r] == 0.0) {
             finished = true;
             break;
         }
@@ -552,10 +569,7 @@ pub fn dissociate(
         // 5. Backward-Euler water pressures with the moving menisci as sources.
         let unknown = |i: usize, gas: &[bool]| !gas[i] && !fixed[i];
         if couplings_stale {
-            cg.set_couplings(|t| {
-                let (a, b) = network.throat_pores(t);
-                if unknown(a, &gas) && unknown(b, &gas) { water_conductance[t] } else { 0.0 }
-            });
+            direct.forget();
             couplings_stale = false;
         }
         extra_d.iter_mut().for_each(|d| *d = 0.0);
@@ -576,17 +590,37 @@ pub fn dissociate(
                 rhs[i] = u[i];
             }
         }
+        largest_change = 0.0;
         if scale > 0.0 {
+            // The factorisation of the last invasion's couplings preconditions the steps until
+            // the next one (only Δt, θ and the storage diagonal change); refactorised when that
+            // does not converge.
             solution.copy_from_slice(&u);
-            cg.solve(
-                steps,
+            let reused = direct.resolve(
                 &diagonal,
                 &rhs,
                 &mut solution,
-                CG_RELATIVE_TOLERANCE * scale,
-                CG_BALANCE_TOLERANCE * scale,
-            )?;
+                SOLVE_RELATIVE_TOLERANCE * scale,
+                SOLVE_BALANCE_TOLERANCE * scale,
+            );
+            if !reused {
+                solution.copy_from_slice(&rhs);
+                direct.solve(
+                    steps,
+                    &diagonal,
+                    |t| {
+                        let (a, b) = network.throat_pores(t);
+                        if unknown(a, &gas) && unknown(b, &gas) {
+                            water_conductance[t]
+                        } else {
+                            0.0
+                        }
+                    },
+                    &mut solution,
+                )?;
+            }
             for i in (0..n).filter(|&i| unknown(i, &gas)) {
+                largest_change = largest_change.max((solution[i] - u[i]).abs());
                 u[i] = solution[i];
             }
         }
@@ -727,7 +761,8 @@ pub fn dissociate(
         finished,
         time,
         steps,
-        solver_iterations: cg.iterations,
+        factorisations: direct.factorisations,
+        solver_iterations: direct.reuse_iterations,
         snapped_volume,
         stranded_water,
     })
@@ -773,8 +808,12 @@ mod tests {
         DissociationPhysics { kinetics: KimBishnoi::CLARKE_BISHNOI_2001, eos, curve: &Kwon2006 }
     }
 
-    const CONTROLS: DissociationControls =
-        DissociationControls { duration: 200.0, max_step: 1.0, max_steps: 100_000 };
+    const CONTROLS: DissociationControls = DissociationControls {
+        duration: 200.0,
+        max_step: 1.0,
+        max_steps: 100_000,
+        stop_when_dissociated: false,
+    };
 
     #[test]
     fn fig95_setting_stays_below_equilibrium_within_the_capillary_bounds() {

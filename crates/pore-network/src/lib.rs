@@ -25,6 +25,7 @@
 //! ```
 
 mod arrival_model;
+mod dissociation_scene;
 mod drainage_checkpoint;
 mod error;
 mod fractal_dimension;
@@ -46,9 +47,11 @@ mod split_cholesky;
 mod square_lattice;
 mod union_find;
 mod verify_cases;
+mod verify_dissociation;
 mod verify_drainage;
 mod viscous_drainage;
 
+pub use dissociation_scene::{DissociationScene, HydrateBlocks};
 pub use drainage_checkpoint::{
     CheckpointSolver, DRAINAGE_CHECKPOINT_FORMAT, DRAINAGE_CHECKPOINT_VERSION, DrainageCheckpoint,
     network_fingerprint,

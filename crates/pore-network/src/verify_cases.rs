@@ -58,6 +58,24 @@ pub fn verification_cases() -> Vec<Case> {
             in_quick: true,
             run: flow_permeability,
         },
+        Case {
+            name: "pore-network/dissociation-overpressure",
+            spec_id: "V10",
+            in_quick: true,
+            run: crate::verify_dissociation::overpressure_sweep,
+        },
+        Case {
+            name: "pore-network/dissociation-timescales",
+            spec_id: "V10",
+            in_quick: true,
+            run: crate::verify_dissociation::timescales,
+        },
+        Case {
+            name: "pore-network/dissociation-methane-balance",
+            spec_id: "NET-6",
+            in_quick: true,
+            run: crate::verify_dissociation::methane_balance,
+        },
         // Wall-time figures are not a `cargo test` matter: full mode only.
         Case {
             name: "pore-network/ip-trapping-cost",
