@@ -10,6 +10,11 @@
 //!   Cholesky or MIC(0)-preconditioned CG, [`LinearSolver`])
 //!   pressure updates; the pressure halo. [`drain_with`] adds progress reports and
 //!   checkpoints ([`DrainageCheckpoint`]) from which a run resumes to the same bits.
+//! - [`LatticeMechanics`]: the deformable lattice, grains joined by Hertzian springs across the
+//!   throats in quasi-static balance with the pore pressures (Newton, faer Cholesky).
+//! - [`dissociate`]: hydrate dissociation (Kim–Bishnoi per crystal, gas clusters with one
+//!   pressure, capillary invasion, backward-Euler water) and the report's runs
+//!   ([`DissociationScene`], Fig 94–97).
 //! - [`single_phase_flow`]: steady Darcy/Stokes flow across the network and its permeability.
 //! - [`pattern_features`], [`classify`], [`run_phase_diagram`]: CF/VF classification and the
 //!   Ca*–λ phase diagram (rayon, shards).
@@ -25,6 +30,7 @@
 //! ```
 
 mod arrival_model;
+mod deformable_lattice;
 mod dissociation_scene;
 mod drainage_checkpoint;
 mod error;
@@ -51,6 +57,10 @@ mod verify_dissociation;
 mod verify_drainage;
 mod viscous_drainage;
 
+pub use deformable_lattice::{
+    Confinement, DEFAULT_COHESION, LatticeMechanics, MECHANICS_MAX_ITERATIONS, MECHANICS_TOLERANCE,
+    MechanicsParameters, MechanicsSolve,
+};
 pub use dissociation_scene::{DissociationScene, HydrateBlocks};
 pub use drainage_checkpoint::{
     CheckpointSolver, DRAINAGE_CHECKPOINT_FORMAT, DRAINAGE_CHECKPOINT_VERSION, DrainageCheckpoint,
