@@ -3,18 +3,19 @@
 //!
 //! ```text
 //! cargo run --release -p pore-network --example dissociate -- [--preset fig94|fig95|fig96|fig97]
-//!     [--beta B] [--size L] [--duration S] [--csv RECORDS.csv] [--events EVENTS.csv]
+//!     [--beta B] [--size L] [--duration S] [--rigid] [--csv RECORDS.csv] [--events EVENTS.csv]
 //! ```
 //!
 //! Defaults: Fig 95 (100×100, λ = 0.1, ΔT = 1.5 °C), β = 1, at most 100 s; the run stops
-//! once the hydrate is used up (or at P_eq) and no meniscus is driven. RECORDS.csv has one row per
+//! once the hydrate is used up (or at P_eq) and no meniscus is driven. The lattice deforms
+//! (the preset's E*, ε0) unless `--rigid`. RECORDS.csv has one row per
 //! step: `time,tracked_gas_pressure,adjacent_water_pressure,mean_gas_pressure,
 //! tracked_gas_moles,gas_moles,hydrate_moles,largest_water_overpressure,gas_pores`;
 //! EVENTS.csv `time,pore,throat,gas_pressure`.
 
 use hydrate_kinetics::{KimBishnoi, Kwon2006};
 use pore_network::{
-    DissociationControls, DissociationPhysics, DissociationScene, dissociate, write_atomically,
+    DissociationControls, DissociationPhysics, DissociationScene, write_atomically,
 };
 use seep_core::eos::IdealGas;
 use std::fmt::Write as _;
@@ -32,8 +33,14 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn run(args: &[String]) -> Result<String, String> {
     let (mut preset, mut beta, mut size, mut duration) = ("fig95".to_string(), 1.0, None, 100.0);
     let (mut csv, mut events_csv) = (None::<String>, None::<String>);
+    let mut rigid = false;
     let mut i = 0;
     while i < args.len() {
+        if args[i] == "--rigid" {
+            rigid = true;
+            i += 1;
+            continue;
+        }
         let value = || args.get(i + 1).cloned().ok_or_else(|| format!("{} needs a value", args[i]));
         let bad = |e: &dyn std::fmt::Display| format!("{}: {e}", args[i]);
         match args[i].as_str() {
@@ -57,7 +64,10 @@ fn run(args: &[String]) -> Result<String, String> {
     if let Some(l) = size {
         scene.lattice.size = l;
     }
-    let (network, params) = scene.build().map_err(|e| e.to_string())?;
+    if rigid {
+        scene.mechanics = None;
+    }
+    let (_, params) = scene.build().map_err(|e| e.to_string())?;
     let eos = IdealGas::methane();
     let physics = DissociationPhysics {
         kinetics: KimBishnoi::CLARKE_BISHNOI_2001,
@@ -71,7 +81,7 @@ fn run(args: &[String]) -> Result<String, String> {
         stop_when_dissociated: true,
     };
     let start = Instant::now();
-    let run = dissociate(&network, &params, physics, controls).map_err(|e| e.to_string())?;
+    let run = scene.run(physics, controls).map_err(|e| e.to_string())?;
     let wall = start.elapsed().as_secs_f64();
     if let Some(path) = csv {
         let mut out = String::from(
@@ -113,7 +123,8 @@ fn run(args: &[String]) -> Result<String, String> {
          p_ex = {:.4} MPa, capillary bounds [{:.4}, {:.4}] MPa, P_eq − p0 = {:.4} MPa, \
          max p_g/P_eq = {:.6}\n\
          t_p median {t_p:.3e} s, t_d median {t_d:.3e} s, ratio {:.3e}; methane imbalance {:.1e}\n\
-         wall {wall:.2} s ({:.1} µs per step, {} factorisations, {} reuse iterations)",
+         wall {wall:.2} s ({:.1} µs per step, {} factorisations, {} reuse iterations); \
+         {} lattice balances (worst residual {:.1e}), {} springs open at the end",
         scene.lattice.size,
         run.events.len(),
         run.steps,
@@ -130,6 +141,9 @@ fn run(args: &[String]) -> Result<String, String> {
         wall * 1e6 / run.steps.max(1) as f64,
         run.factorisations,
         run.solver_iterations,
+        run.mechanics_solves,
+        run.mechanics_residual,
+        run.records.last().map_or(0, |r| r.open_springs),
     ))
 }
 

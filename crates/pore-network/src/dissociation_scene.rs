@@ -2,7 +2,11 @@
 //! partially drained boundary, where the crystals sit and the physical parameters.
 
 use crate::square_lattice::unit_uniform;
-use crate::{DissociationParameters, Error, Injection, Network, SquareLattice, partially_drained};
+use crate::{
+    Confinement, DEFAULT_COHESION, Dissociation, DissociationControls, DissociationParameters,
+    DissociationPhysics, Error, Injection, LatticeMechanics, MechanicsParameters, Network,
+    SquareLattice, dissociate_deforming, partially_drained,
+};
 use rand_pcg::Pcg64;
 use rand_pcg::rand_core::SeedableRng;
 use seep_core::{Allowed, require};
@@ -34,13 +38,15 @@ pub struct DissociationScene {
     pub hydrate: HydrateBlocks,
     /// Physical parameters (`hydrate_pores` is filled by [`DissociationScene::build`]).
     pub params: DissociationParameters,
+    /// The deformable lattice, or `None` for a rigid network.
+    pub mechanics: Option<MechanicsParameters>,
 }
 
 impl DissociationScene {
-    /// Fig 94: 200×200, λ = 0.2, a = 1 µm, μ = 1 mPa·s, γ = 0.07 N/m, equilibrium at
-    /// T0 = 0.5 °C and p0 = 2.58 MPa, ΔT = 10 °C (L678 caption); r̄ = a. Where the report is
-    /// silent: 24 blocks of 3×3 (2 % of the pores), crystals filling 80 % of their pore, gas
-    /// 10 %.
+    /// Fig 94: 200×200, λ = 0.2, ε0 = 0.01, a = 1 µm, μ = 1 mPa·s, γ = 0.07 N/m, equilibrium
+    /// at T0 = 0.5 °C and p0 = 2.58 MPa, ΔT = 10 °C (L678 caption); r̄ = a. Where the report is
+    /// silent: E* = 2 GPa (Fig 96's), a rigid box, 24 blocks of 3×3 (2 % of the pores), crystals
+    /// filling 80 % of their pore, gas 10 %.
     pub fn fig94() -> Self {
         let a = 1e-6;
         DissociationScene {
@@ -66,6 +72,12 @@ impl DissociationScene {
                 hydrate_fraction: 0.8,
                 initial_gas_fraction: 0.1,
             },
+            mechanics: Some(MechanicsParameters {
+                constrained_modulus: 2e9,
+                prestrain: 0.01,
+                cohesion: DEFAULT_COHESION,
+                confinement: Confinement::RigidBox,
+            }),
         }
     }
 
@@ -91,10 +103,14 @@ impl DissociationScene {
         s
     }
 
-    /// Fig 97: Fig 96 with λ = 0.05 and the crystals concentrated at the centre (spread 0.3).
+    /// Fig 97: Fig 96 with λ = 0.05, E* = 1.85 GPa and the crystals concentrated at the centre
+    /// (spread 0.3).
     pub fn fig97(beta: f64) -> Self {
         let mut s = Self::fig96(beta);
         s.lattice.disorder = 0.05;
+        if let Some(m) = s.mechanics.as_mut() {
+            m.constrained_modulus = 1.85e9;
+        }
         s.hydrate.spread = 0.3;
         s.seed = 97;
         s
@@ -113,6 +129,20 @@ impl DissociationScene {
         let mut params = self.params.clone();
         params.hydrate_pores = self.block_pores()?;
         Ok((network, params))
+    }
+
+    /// Builds and runs the scene (on the deformable lattice when `mechanics` is set).
+    pub fn run(
+        &self,
+        physics: DissociationPhysics,
+        controls: DissociationControls,
+    ) -> Result<Dissociation, Error> {
+        let (network, params) = self.build()?;
+        let mut lattice = match self.mechanics {
+            Some(m) => Some(LatticeMechanics::new(&self.lattice, &network, m)?),
+            None => None,
+        };
+        dissociate_deforming(&network, &params, physics, controls, lattice.as_mut())
     }
 
     /// The pores of the blocks, block by block, row by row within a block.

@@ -25,10 +25,11 @@
 //! starts again from the explicit water-pressure limit and at most doubles each step, so the
 //! pressure transient (t_p) is resolved and the slow build-up (t_d) is crossed in few steps.
 
+use crate::deformed_throats::{Throats, water_sum_of};
 use crate::front::Front;
 use crate::implicit_pressure::ImplicitPressure;
 use crate::union_find::UnionFind;
-use crate::{Error, Network, NetworkData};
+use crate::{Error, LatticeMechanics, Network, NetworkData};
 use hydrate_kinetics::{EquilibriumCurve, KimBishnoi};
 use seep_core::{Allowed, GasEos, StabilityError, require};
 use serde::{Deserialize, Serialize};
@@ -103,6 +104,8 @@ pub struct DissociationRecord {
     pub largest_water_overpressure: f64,
     /// Gas-filled pores (hydrate pores included).
     pub gas_pores: usize,
+    /// Springs of the deformable lattice in tension (open), 0 on a rigid network.
+    pub open_springs: usize,
 }
 
 /// One pore invaded by gas.
@@ -159,6 +162,10 @@ pub struct Dissociation {
     pub snapped_volume: f64,
     /// Water of invaded pores that had no water neighbour to go to (left in place) [m³].
     pub stranded_water: f64,
+    /// Balances of the deformable lattice (0 on a rigid network).
+    pub mechanics_solves: usize,
+    /// The largest force-balance residual ‖R‖∞/f(h0) of those balances [-].
+    pub mechanics_residual: f64,
 }
 
 impl Dissociation {
@@ -223,6 +230,9 @@ const EQUILIBRIUM_MARGIN: f64 = 1e-9;
 /// The water counts as at rest when no pore pressure changed by more than this in the last
 /// step (water cut off from the outlet keeps its overpressure) [Pa].
 const RELAXED: f64 = 1e-6;
+/// The lattice is balanced again once a pore pressure has moved by this fraction of the
+/// smallest entry pressure since the last balance (and after every invasion) [-].
+const MECHANICS_PRESSURE_CHANGE: f64 = 1e-3;
 /// Tolerances of a solve preconditioned by an earlier factorisation, relative to Σ|rhs| (as in
 /// drainage).
 const SOLVE_RELATIVE_TOLERANCE: f64 = 1e-10;
@@ -303,6 +313,21 @@ pub fn dissociate(
     physics: DissociationPhysics,
     controls: DissociationControls,
 ) -> Result<Dissociation, Error> {
+    dissociate_deforming(network, params, physics, controls, None)
+}
+
+/// [`dissociate`] on a deformable lattice: after every invasion, and whenever a pore pressure
+/// has moved by more than 10⁻³ of the smallest entry pressure since the last balance, the
+/// grains are balanced against the pore pressures (gas pores at their cluster's pressure) and
+/// the run continues with the deformed apertures (entry pressures, areas, conductances).
+/// `mechanics` must be built on `network`.
+pub fn dissociate_deforming(
+    network: &Network,
+    params: &DissociationParameters,
+    physics: DissociationPhysics,
+    controls: DissociationControls,
+    mut mechanics: Option<&mut LatticeMechanics>,
+) -> Result<Dissociation, Error> {
     let (n, m) = (network.pore_count(), network.throat_count());
     check(params, &controls, n)?;
     let fixed: Vec<bool> = (0..n).map(|i| network.is_outlet(i)).collect();
@@ -320,14 +345,19 @@ pub fn dissociate(
     let moles_per_kg = stoichiometry.methane_moles_per_mass();
     let space_per_kg = stoichiometry.gas_space_per_mass();
     let molar_volume_0 = eos.state(t0, p0)?.molar_volume;
-    // Throat conductance Ak/μ (÷ ℓ for a meniscus, ÷ length between water pores).
-    let conductance: Vec<f64> =
-        (0..m).map(|t| network.area(t) * network.permeability(t) / params.viscosity).collect();
-    let water_conductance: Vec<f64> = (0..m).map(|t| conductance[t] / network.length(t)).collect();
+    let mut throats = Throats::new(network, &network.data().throat_aperture, params.viscosity);
+    // The deformable lattice: the excess pressures now and at the last balance [Pa], the
+    // smallest entry pressure (the scale of a pressure change worth a new balance) [Pa].
+    let (mut excess_now, mut balanced_at) = (vec![0.0; n], vec![0.0; n]);
+    let smallest_entry = throats.entry.iter().copied().fold(f64::INFINITY, f64::min);
+    let (mut mechanics_solves, mut mechanics_residual, mut open_springs) = (0, 0.0f64, 0);
     let storage: Vec<f64> = (0..n).map(|i| c_t * network.volume(i)).collect();
     // The explicit water-pressure limit: the first step after an invasion.
     let first_step = (0..n)
-        .map(|i| storage[i] / network.neighbours(i).map(|(t, _)| water_conductance[t]).sum::<f64>())
+        .map(|i| {
+            storage[i]
+                / network.neighbours(i).map(|(t, _)| throats.water_conductance[t]).sum::<f64>()
+        })
         .fold(f64::INFINITY, f64::min);
 
     let mut gas = vec![false; n];
@@ -366,10 +396,8 @@ pub fn dissociate(
             }
         }
     }
-    let water_sum_of = |i: usize, gas: &[bool]| -> f64 {
-        network.neighbours(i).filter(|&(_, j)| !gas[j]).map(|(t, _)| water_conductance[t]).sum()
-    };
-    let mut water_sum: Vec<f64> = (0..n).map(|i| water_sum_of(i, &gas)).collect();
+    let mut water_sum: Vec<f64> =
+        (0..n).map(|i| water_sum_of(network, &throats.water_conductance, i, &gas)).collect();
     // Water overpressure u = p − p0 (0 on the outlet pores; unused on gas pores).
     let mut u = vec![0.0; n];
     let mut direct = ImplicitPressure::new(network)?;
@@ -429,21 +457,22 @@ pub fn dissociate(
         // 2. Moving menisci; the margin of the others.
         active.clear();
         let mut nearest = (f64::INFINITY, f64::NAN);
-        // Whether a meniscus is driven past its threshold (not only held at it).
+        // Whether a meniscus is driven past its threshold by more than the hold tolerance (not
+        // only held at it, nor nudged by a rebalanced lattice).
         let mut driven = false;
         for &t in &front.throats {
             let t = t as usize;
             let (a, b) = network.throat_pores(t);
             let (g_end, i) = if gas[a] { (a, b) } else { (b, a) };
             let r = clusters.sets.find(g_end);
-            let shortfall = network.entry_pressure(t) - (p_gas[r] - p0 - u[i]);
+            let shortfall = throats.entry[t] - (p_gas[r] - p0 - u[i]);
             if r == tracked && shortfall < nearest.0 {
                 nearest = (shortfall, p0 + u[i]);
             }
             // At its threshold to within HOLD_FRACTION, a meniscus moves (or is held).
-            driven |= shortfall < 0.0;
-            if shortfall <= HOLD_FRACTION * network.entry_pressure(t) {
-                active.push((t, i, r, conductance[t] / ell[t]));
+            driven |= shortfall < -HOLD_FRACTION * throats.entry[t];
+            if shortfall <= HOLD_FRACTION * throats.entry[t] {
+                active.push((t, i, r, throats.conductance[t] / ell[t]));
             } else {
                 margin[r] = margin[r].min(shortfall);
             }
@@ -461,6 +490,7 @@ pub fn dissociate(
             gas_moles,
             hydrate_moles,
             largest_water_overpressure: largest_u,
+            open_springs,
             gas_pores: gas.iter().filter(|&&g| g).count(),
         });
         // 3. Dissociation rates from the pressures at the start of the step.
@@ -512,7 +542,7 @@ pub fn dissociate(
         // θ = min(1, V*/(QΔt)).
         for &(t, i, r, g) in &active {
             outflow[r] += g * (p_gas[r] - p0 - u[i]);
-            target[r] = target[r].min(p0 + u[i] + network.entry_pressure(t));
+            target[r] = target[r].min(p0 + u[i] + throats.entry[t]);
         }
         for &r in roots.iter().filter(|&&r| outflow[r] > 0.0) {
             let v = eos.state(temperature, target[r])?.molar_volume;
@@ -545,7 +575,7 @@ pub fn dissociate(
         // q/Q of min(V*(Δt), QΔt) reaches its throat's water volume.
         for &(t, i, r, g) in &active {
             let q = g * (p_gas[r] - p0 - u[i]);
-            let need = network.area(t) * ell[t] * outflow[r] / q;
+            let need = throats.area[t] * ell[t] * outflow[r] / q;
             let full = need / outflow[r];
             let arrival = if excess[r] + supply[r] * full >= need {
                 full
@@ -611,7 +641,7 @@ pub fn dissociate(
                     |t| {
                         let (a, b) = network.throat_pores(t);
                         if unknown(a, &gas) && unknown(b, &gas) {
-                            water_conductance[t]
+                            throats.water_conductance[t]
                         } else {
                             0.0
                         }
@@ -643,8 +673,8 @@ pub fn dissociate(
         arrived.clear();
         for &(t, i, r, g) in &active {
             let q = (share[r] * g * (p_gas[r] - p0 - u[i])).max(0.0);
-            let swept = (q * dt).min(network.area(t) * ell[t]);
-            ell[t] -= swept / network.area(t);
+            let swept = (q * dt).min(throats.area[t] * ell[t]);
+            ell[t] -= swept / throats.area[t];
             clusters.volume[r] += swept;
             if ell[t] <= ARRIVAL_SNAP * network.length(t) {
                 let (a, b) = network.throat_pores(t);
@@ -698,8 +728,8 @@ pub fn dissociate(
                 continue;
             }
             let r = clusters.sets.find(g_end);
-            snapped_volume += network.area(t) * ell[t];
-            clusters.volume[r] += network.area(t) * ell[t] + network.volume(i);
+            snapped_volume += throats.area[t] * ell[t];
+            clusters.volume[r] += throats.area[t] * ell[t] + network.volume(i);
             ell[t] = 0.0;
             gas[i] = true;
             u[i] = 0.0;
@@ -708,11 +738,11 @@ pub fn dissociate(
             let around: f64 = network
                 .neighbours(i)
                 .filter(|&(_, j)| !gas[j])
-                .map(|(s, _)| water_conductance[s])
+                .map(|(s, _)| throats.water_conductance[s])
                 .sum();
             if around > 0.0 {
                 for (s, j) in network.neighbours(i).filter(|&(_, j)| !gas[j] && !fixed[j]) {
-                    u[j] += network.volume(i) * water_conductance[s] / around / storage[j];
+                    u[j] += network.volume(i) * throats.water_conductance[s] / around / storage[j];
                     highest = highest.max(u[j]);
                 }
             } else {
@@ -727,7 +757,7 @@ pub fn dissociate(
                     ell[s] = network.length(s);
                     front.insert(s);
                 }
-                water_sum[j] = water_sum_of(j, &gas);
+                water_sum[j] = water_sum_of(network, &throats.water_conductance, j, &gas);
             }
             events.push(DissociationEvent { time, pore: i, throat: t, gas_pressure: p_gas[r] });
             breakthrough |= fixed[i];
@@ -736,6 +766,34 @@ pub fn dissociate(
         if invaded_now {
             couplings_stale = true;
             last_dt = first_step;
+        }
+        // 9. The grains balanced against the pore pressures; the apertures follow.
+        if let Some(mechanics) = mechanics.as_deref_mut() {
+            for i in 0..n {
+                excess_now[i] = if gas[i] {
+                    let r = clusters.sets.find(i);
+                    eos.pressure(temperature, clusters.volume[r] / clusters.moles[r])? - p0
+                } else {
+                    u[i]
+                };
+            }
+            let moved = excess_now
+                .iter()
+                .zip(&balanced_at)
+                .map(|(now, then)| (now - then).abs())
+                .fold(0.0, f64::max);
+            if invaded_now || moved > MECHANICS_PRESSURE_CHANGE * smallest_entry {
+                let solve = mechanics.solve(steps, &excess_now)?;
+                balanced_at.copy_from_slice(&excess_now);
+                mechanics_solves += 1;
+                mechanics_residual = mechanics_residual.max(solve.balance_residual);
+                open_springs = solve.open;
+                throats.update(network, mechanics.apertures(), params.viscosity);
+                for (i, sum) in water_sum.iter_mut().enumerate() {
+                    *sum = water_sum_of(network, &throats.water_conductance, i, &gas);
+                }
+                couplings_stale = true;
+            }
         }
         if breakthrough {
             break;
@@ -765,6 +823,8 @@ pub fn dissociate(
         solver_iterations: direct.reuse_iterations,
         snapped_volume,
         stranded_water,
+        mechanics_solves,
+        mechanics_residual,
     })
 }
 
@@ -856,6 +916,70 @@ mod tests {
         assert!(run.highest_equilibrium_ratio < 1.0);
         assert!(run.highest_equilibrium_ratio > 0.999, "{}", run.highest_equilibrium_ratio);
         assert!(run.methane_imbalance() < 1e-9);
+    }
+
+    fn deforming(
+        size: usize,
+        beta: f64,
+        modulus: f64,
+    ) -> Result<(Dissociation, Dissociation), Error> {
+        let (net, params) = setup(size, 0.05, beta);
+        let lattice = SquareLattice {
+            size,
+            pore_size: 1e-6,
+            mean_aperture: 1e-6 / beta,
+            disorder: 0.05,
+            surface_tension: 0.07,
+            injection: Injection::Centre,
+        };
+        let mut mechanics = LatticeMechanics::new(
+            &lattice,
+            &net,
+            crate::MechanicsParameters {
+                constrained_modulus: modulus,
+                prestrain: 0.01,
+                cohesion: crate::DEFAULT_COHESION,
+                confinement: crate::Confinement::RigidBox,
+            },
+        )?;
+        let eos = IdealGas::methane();
+        let mut p = params.clone();
+        p.temperature_step = 10.0;
+        let soft = dissociate_deforming(&net, &p, physics(&eos), CONTROLS, Some(&mut mechanics))?;
+        let rigid = dissociate(&net, &p, physics(&eos), CONTROLS)?;
+        Ok((soft, rigid))
+    }
+
+    #[test]
+    fn a_deforming_lattice_stays_balanced_and_opens_the_pressurised_throats() {
+        // Fig 97's grains (E* = 1.85 GPa, ε0 = 0.01) at β = 10: every balance converges, the
+        // methane is conserved, p_g < P_eq, and the gas pressure opens the throats around the
+        // clusters, so gas invades at a lower pressure than on the rigid lattice.
+        let (soft, rigid) = deforming(20, 10.0, 1.85e9).unwrap();
+        assert!(soft.mechanics_solves >= soft.events.len() && soft.mechanics_solves > 0);
+        assert!(soft.mechanics_residual < 1e-10, "{}", soft.mechanics_residual);
+        assert!(soft.methane_imbalance() < 1e-9);
+        assert!(soft.highest_equilibrium_ratio < 1.0);
+        assert!(!soft.events.is_empty());
+        assert!(
+            soft.peak_mean_overpressure < rigid.peak_mean_overpressure,
+            "{} against rigid {}",
+            soft.peak_mean_overpressure,
+            rigid.peak_mean_overpressure
+        );
+        assert_eq!(rigid.mechanics_solves, 0);
+    }
+
+    #[test]
+    fn very_stiff_grains_give_the_rigid_run() {
+        // E* = 10⁶ GPa: apertures move by ≈ 10⁻¹⁰ of themselves; the invasions are the rigid
+        // run's, pore for pore.
+        let (soft, rigid) = deforming(16, 1.0, 1e15).unwrap();
+        let pores = |d: &Dissociation| d.events.iter().map(|e| e.pore).collect::<Vec<_>>();
+        assert!(!rigid.events.is_empty());
+        assert_eq!(pores(&soft), pores(&rigid));
+        let gap = (soft.peak_mean_overpressure / rigid.peak_mean_overpressure - 1.0).abs();
+        assert!(gap < 1e-6, "{gap:e}");
     }
 
     #[test]

@@ -31,6 +31,7 @@
 
 mod arrival_model;
 mod deformable_lattice;
+mod deformed_throats;
 mod dissociation_scene;
 mod drainage_checkpoint;
 mod error;
@@ -72,7 +73,7 @@ pub use fractal_dimension::{
 };
 pub use hydrate_dissociation::{
     Dissociation, DissociationControls, DissociationEvent, DissociationParameters,
-    DissociationPhysics, DissociationRecord, dissociate, partially_drained,
+    DissociationPhysics, DissociationRecord, dissociate, dissociate_deforming, partially_drained,
 };
 pub use invasion_output::{
     capillary_pressure_saturation_csv, invasion_csv, invasion_svg, network_vtp, pressure_svg,
@@ -98,5 +99,5 @@ pub use verify_cases::verification_cases;
 pub use viscous_drainage::{
     AUTOMATIC_CHOLESKY_PORES, Drainage, DrainageControls, DrainageEvent, DrainageHooks,
     DrainageParameters, DrainageVolumes, LimitPolicy, LinearSolver, PressureScheme, drain,
-    drain_with,
+    drain_deforming, drain_with,
 };

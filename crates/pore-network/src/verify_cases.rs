@@ -65,6 +65,12 @@ pub fn verification_cases() -> Vec<Case> {
             run: crate::verify_dissociation::overpressure_sweep,
         },
         Case {
+            name: "pore-network/dissociation-overpressure-trend",
+            spec_id: "V10",
+            in_quick: true,
+            run: crate::verify_dissociation::overpressure_trend,
+        },
+        Case {
             name: "pore-network/dissociation-timescales",
             spec_id: "V10",
             in_quick: true,

@@ -2,13 +2,12 @@
 //! capillary bounds with self-preservation at every step, the Fig 95 timescale contrast, and the
 //! methane balance of a Fig 94 run.
 
-use crate::{
-    Dissociation, DissociationControls, DissociationPhysics, DissociationScene, dissociate,
-};
+use crate::{Dissociation, DissociationControls, DissociationPhysics, DissociationScene};
 use hydrate_kinetics::{KimBishnoi, Kwon2006};
 use rayon::prelude::*;
 use seep_core::eos::IdealGas;
 use seep_core::verification::{Chart, ChartKind, Mode, Outcome, Series};
+use std::sync::OnceLock;
 use std::time::Instant;
 
 /// Runs until the hydrate is used up (or at P_eq) and no meniscus is driven, within 2000 s.
@@ -28,10 +27,10 @@ fn sized(mut scene: DissociationScene, mode: Mode) -> DissociationScene {
     scene
 }
 
-/// Runs a scene; self-preservation (p_g < P_eq at every step) is a hard check: `dissociate`
-/// returns an error if any cluster reaches P_eq, and the recorded ratio must stay below 1.
+/// Runs a scene (on its deformable lattice); self-preservation (p_g < P_eq at every step) is a
+/// hard check: `dissociate` returns an error if any cluster reaches P_eq, and the recorded ratio
+/// must stay below 1.
 fn run(scene: &DissociationScene) -> Result<(Dissociation, f64), String> {
-    let (network, params) = scene.build().map_err(|e| e.to_string())?;
     let eos = IdealGas::methane();
     let physics = DissociationPhysics {
         kinetics: KimBishnoi::CLARKE_BISHNOI_2001,
@@ -39,7 +38,7 @@ fn run(scene: &DissociationScene) -> Result<(Dissociation, f64), String> {
         curve: &Kwon2006,
     };
     let start = Instant::now();
-    let d = dissociate(&network, &params, physics, CONTROLS).map_err(|e| e.to_string())?;
+    let d = scene.run(physics, CONTROLS).map_err(|e| e.to_string())?;
     let seconds = start.elapsed().as_secs_f64();
     if d.highest_equilibrium_ratio >= 1.0 || !d.finished {
         return Err(format!(
@@ -59,24 +58,43 @@ fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() { f64::NAN } else { v[v.len() / 2] }
 }
 
+/// One run of the Fig 96 sweep: β, the scene, the run, its wall time [s].
+type SweepRun = (f64, DissociationScene, Dissociation, f64);
+
+/// The Fig 96 β sweep (rayon, each run on its own), computed once per mode for both cases.
+fn sweep(mode: Mode) -> &'static Result<Vec<SweepRun>, String> {
+    static QUICK: OnceLock<Result<Vec<SweepRun>, String>> = OnceLock::new();
+    static FULL: OnceLock<Result<Vec<SweepRun>, String>> = OnceLock::new();
+    let betas: &[f64] = match mode {
+        Mode::Quick => &[1.0, 5.0, 20.0],
+        Mode::Full => &[1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0],
+    };
+    let cell = if mode == Mode::Quick { &QUICK } else { &FULL };
+    cell.get_or_init(|| {
+        betas
+            .par_iter()
+            .map(|&beta| {
+                let scene = sized(DissociationScene::fig96(beta), mode);
+                run(&scene).map(|(d, s)| (beta, scene, d, s))
+            })
+            .collect()
+    })
+}
+
+/// Where p_ex sits in the capillary band: 0 at p_c,min, 1 at p_c,max [-].
+fn band_position(scene: &DissociationScene, d: &Dissociation) -> f64 {
+    let (low, high) = scene.capillary_bounds();
+    (d.peak_mean_overpressure - low) / (high - low)
+}
+
 /// V10, Fig 96: the mean overpressure p_ex = max p̄_g − p0 of each β lies between
 /// p_c,min = 2γ/((1+λ) r̄) and p_c,max = 2γ/((1−λ) r̄) in at least 90 % of the runs.
 pub(crate) fn overpressure_sweep(mode: Mode) -> Result<Outcome, String> {
-    let betas: &[f64] = match mode {
-        Mode::Quick => &[1.0, 3.0, 10.0],
-        Mode::Full => &[1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0],
-    };
-    let runs: Vec<(f64, DissociationScene, Dissociation, f64)> = betas
-        .par_iter()
-        .map(|&beta| {
-            let scene = sized(DissociationScene::fig96(beta), mode);
-            run(&scene).map(|(d, s)| (beta, scene, d, s))
-        })
-        .collect::<Result<_, _>>()?;
+    let runs = sweep(mode).as_ref().map_err(Clone::clone)?;
     let mut rows = Vec::new();
     let (mut outside, mut highest_ratio) = (0, 0.0f64);
     let (mut measured, mut low_line, mut high_line) = (Vec::new(), Vec::new(), Vec::new());
-    for (beta, scene, d, seconds) in &runs {
+    for (beta, scene, d, seconds) in runs {
         let (low, high) = scene.capillary_bounds();
         let p_ex = d.peak_mean_overpressure;
         let inside = p_ex > low && p_ex < high;
@@ -94,7 +112,7 @@ pub(crate) fn overpressure_sweep(mode: Mode) -> Result<Outcome, String> {
             p_ex / 1e6,
             low / 1e6,
             high / 1e6,
-            (p_ex - low) / (high - low),
+            band_position(scene, d),
             d.events.len(),
             d.time,
             seconds
@@ -110,9 +128,8 @@ pub(crate) fn overpressure_sweep(mode: Mode) -> Result<Outcome, String> {
         0.1,
     )
     .with_detail(format!(
-        "{l}×{l}, λ = 0.1, ΔT = 10 °C, {} blocks of 3×3 crystals, rigid lattice; \
-         p_g/P_eq ≤ {highest_ratio:.4} over every step of every run. {}. Deformation (which \
-         the report credits for p_ex nearing p_c,min at low permeability) is not coupled yet.",
+        "{l}×{l}, λ = 0.1, ΔT = 10 °C, E* = 2 GPa, ε0 = 0.01 (rigid box), {} blocks of 3×3 \
+         crystals; p_g/P_eq ≤ {highest_ratio:.4} over every step of every run. {}.",
         runs[0].1.hydrate.count,
         rows.join("; ")
     ))
@@ -128,6 +145,33 @@ pub(crate) fn overpressure_sweep(mode: Mode) -> Result<Outcome, String> {
             Series::new("p_c,max = 2γ/((1−λ) r̄)", high_line),
         ],
     }))
+}
+
+/// V10, Fig 96: p_ex moves towards p_c,min as the permeability falls (deformation and the
+/// sampling of only the widest throats, L705): the band position of the least permeable run is
+/// below that of the most permeable one.
+pub(crate) fn overpressure_trend(mode: Mode) -> Result<Outcome, String> {
+    let runs = sweep(mode).as_ref().map_err(Clone::clone)?;
+    let (first, last) = (&runs[0], &runs[runs.len() - 1]);
+    let (high_k, low_k) = (band_position(&first.1, &first.2), band_position(&last.1, &last.2));
+    let positions: Vec<String> =
+        runs.iter().map(|r| format!("β = {}: {:.3}", r.0, band_position(&r.1, &r.2))).collect();
+    let change = low_k - high_k;
+    Ok(Outcome::new(
+        "band position (p_ex − p_c,min)/(p_c,max − p_c,min) at the lowest permeability minus at \
+         the highest [-]",
+        0.0,
+        change,
+        change.max(0.0),
+        0.0,
+    )
+    .with_detail(format!(
+        "β = {} (most permeable) {high_k:.3} → β = {} (least) {low_k:.3}; all: {}. The rigid \
+         lattice gives 0.20 / 0.26 / 0.24 at β = 1 / 10 / 20 (100², `docs/pore-network.md`).",
+        first.0,
+        last.0,
+        positions.join(", ")
+    )))
 }
 
 /// V10, Fig 95: dissociation builds pressure much more slowly than drainage dissipates it:

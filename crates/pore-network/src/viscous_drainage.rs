@@ -13,6 +13,7 @@
 //! runs ahead of Q·t every meniscus is held (p_g at the lowest threshold) while the water relaxes.
 
 use crate::arrival_model::{ArrivalModel, model_root};
+use crate::deformed_throats::{Throats, water_sum_of};
 use crate::drainage_checkpoint::{
     CheckpointSolver, DRAINAGE_CHECKPOINT_FORMAT, DRAINAGE_CHECKPOINT_VERSION, DrainageCheckpoint,
     network_fingerprint, settings,
@@ -20,7 +21,7 @@ use crate::drainage_checkpoint::{
 use crate::front::Front;
 use crate::implicit_pressure::ImplicitPressure;
 use crate::pressure_cg::ConjugateGradient;
-use crate::{Error, Network};
+use crate::{Error, LatticeMechanics, Network};
 use seep_core::StabilityError;
 use seep_core::{Allowed, require};
 use serde::{Deserialize, Serialize};
@@ -119,6 +120,9 @@ pub enum LinearSolver {
     Cholesky,
 }
 
+/// A deforming run balances the lattice again once a pore pressure has moved by this fraction
+/// of the smallest entry pressure since the last balance (and after every invasion) [-].
+const MECHANICS_PRESSURE_CHANGE: f64 = 1e-3;
 /// [`LinearSolver::Automatic`] factorises networks up to this many pores.
 pub const AUTOMATIC_CHOLESKY_PORES: usize = 2500;
 /// [`LinearSolver::Automatic`] turns from CG to Cholesky for the rest of a run once CG has
@@ -251,6 +255,10 @@ pub struct Drainage {
     /// [`LinearSolver::Cholesky`]'s in the arrival searches, preconditioned by the step's
     /// factorisation (linear solves − factorisations of them).
     pub solver_iterations: usize,
+    /// Balances of the deformable lattice ([`drain_deforming`]; 0 on a rigid network).
+    pub mechanics_solves: usize,
+    /// The largest force-balance residual ‖R‖∞/f(h0) of those balances [-].
+    pub mechanics_residual: f64,
 }
 
 /// The implicit update's linear solver.
@@ -338,8 +346,31 @@ pub fn drain_with(
     network: &Network,
     params: DrainageParameters,
     controls: DrainageControls,
-    mut hooks: DrainageHooks,
+    hooks: DrainageHooks,
 ) -> Result<Drainage, Error> {
+    drain_deforming(network, params, controls, hooks, None)
+}
+
+/// [`drain_with`] on a deformable lattice (SPEC §3.4 item 3; L600–606): each step invades,
+/// updates the pressures, then balances the grains against the pore pressures (gas pores at
+/// p_g) — after every invasion and whenever a pore pressure has moved by more than 10⁻³ of the
+/// smallest entry pressure since the last balance — and the next step uses the deformed
+/// apertures (entry pressures, areas, conductances), so the invasion order follows them.
+/// `mechanics` must be built on `network`. Checkpoints of a deforming run are not written yet
+/// (an error).
+pub fn drain_deforming(
+    network: &Network,
+    params: DrainageParameters,
+    controls: DrainageControls,
+    mut hooks: DrainageHooks,
+    mut mechanics: Option<&mut LatticeMechanics>,
+) -> Result<Drainage, Error> {
+    if mechanics.is_some() && (hooks.checkpoint.is_some() || hooks.resume.is_some()) {
+        return Err(Error::field(
+            "checkpoint",
+            "checkpoints and resume of a deforming drainage run are not supported yet",
+        ));
+    }
     let p = DrainageParameters::new(
         params.viscosity,
         params.injection_rate,
@@ -358,10 +389,14 @@ pub fn drain_with(
     let (n, m) = (network.pore_count(), network.throat_count());
     let (mu, c_t, p0, q_target) =
         (p.viscosity, p.compressibility, p.boundary_pressure, p.injection_rate);
-    let conductance: Vec<f64> =
-        (0..m).map(|t| network.area(t) * network.permeability(t) / mu).collect();
-    // Water–water throat conductance Ak/(μℓ) with ℓ the throat length [m³/(Pa·s)].
-    let water_conductance: Vec<f64> = (0..m).map(|t| conductance[t] / network.length(t)).collect();
+    // Throat area, entry pressure, conductance Ak/μ and water–water conductance Ak/(μℓ), from
+    // the apertures (the deformed ones when the lattice deforms).
+    let mut throats = Throats::new(network, &network.data().throat_aperture, mu);
+    // The deformable lattice: excess pressures now and at the last balance [Pa], the smallest
+    // entry pressure (the scale of a change worth a new balance) [Pa], the invasions balanced.
+    let (mut excess_now, mut balanced_at) = (vec![0.0; n], vec![0.0; n]);
+    let smallest_entry = throats.entry.iter().copied().fold(f64::INFINITY, f64::min);
+    let (mut mechanics_solves, mut mechanics_residual, mut events_balanced) = (0, 0.0f64, 0);
     // Storage c_t V per pore [m³/Pa].
     let storage_capacity: Vec<f64> = (0..n).map(|i| c_t * network.volume(i)).collect();
     let mut gas = vec![false; n];
@@ -387,10 +422,8 @@ pub fn drain_with(
         gas[i] = true;
     }
     // Σ G over each pore's water neighbours (kept up to date as pores are invaded).
-    let water_sum_of = |i: usize, gas: &[bool]| -> f64 {
-        network.neighbours(i).filter(|&(_, j)| !gas[j]).map(|(t, _)| water_conductance[t]).sum()
-    };
-    let mut water_sum: Vec<f64> = (0..n).map(|i| water_sum_of(i, &gas)).collect();
+    let mut water_sum: Vec<f64> =
+        (0..n).map(|i| water_sum_of(network, &throats.water_conductance, i, &gas)).collect();
     for &i in &network.data().inlet {
         for (t, j) in network.neighbours(i) {
             if !gas[j] {
@@ -474,7 +507,8 @@ pub fn drain_with(
         }
         (gas, pressure, ell) = (c.gas, c.pressure, c.meniscus_length);
         front = Front::from_throats(c.front, m);
-        water_sum = (0..n).map(|i| water_sum_of(i, &gas)).collect();
+        water_sum =
+            (0..n).map(|i| water_sum_of(network, &throats.water_conductance, i, &gas)).collect();
         (volumes, time, steps, p_gas, p_high) =
             (c.volumes, c.time, c.steps, c.gas_pressure, c.highest_gas_pressure);
         events = c.events;
@@ -537,7 +571,7 @@ pub fn drain_with(
             .map(|&t| {
                 let t = t as usize;
                 let i = water_end(t, &gas);
-                (pressure[i] + network.entry_pressure(t), t, i, conductance[t] / ell[t])
+                (pressure[i] + throats.entry[t], t, i, throats.conductance[t] / ell[t])
             })
             .collect();
         let ahead = volumes.gas_volume() - q_target * time;
@@ -584,7 +618,7 @@ pub fn drain_with(
         for &(t, i, g) in &active {
             let q = g * (p_gas - pressure[i]);
             if q > 0.0 {
-                arrival = arrival.min(ell[t] * network.area(t) / q);
+                arrival = arrival.min(ell[t] * throats.area[t] / q);
             }
         }
         let mut limit = f64::INFINITY;
@@ -613,7 +647,7 @@ pub fn drain_with(
                 // Start the arrival search from the one-pore backward-Euler model.
                 let mut model = f64::INFINITY;
                 for &(t, i, g) in &active {
-                    let volume = ell[t] * network.area(t);
+                    let volume = ell[t] * throats.area[t];
                     let drive = p_gas - p0;
                     let g = duty.unwrap_or(1.0) * g;
                     model = model.min(if fixed[i] {
@@ -621,8 +655,8 @@ pub fn drain_with(
                     } else {
                         let (mut sum_g, mut sum_gu) = (0.0, 0.0);
                         for (u, j) in network.neighbours(i).filter(|&(_, j)| !gas[j]) {
-                            sum_g += water_conductance[u];
-                            sum_gu += water_conductance[u] * (pressure[j] - p0);
+                            sum_g += throats.water_conductance[u];
+                            sum_gu += throats.water_conductance[u] * (pressure[j] - p0);
                         }
                         one_pore_arrival(
                             g,
@@ -650,7 +684,7 @@ pub fn drain_with(
         match implicit.as_mut() {
             None => {
                 inflow.iter_mut().for_each(|f| *f = 0.0);
-                for (t, &g) in water_conductance.iter().enumerate() {
+                for (t, &g) in throats.water_conductance.iter().enumerate() {
                     let (a, b) = network.throat_pores(t);
                     if !gas[a] && !gas[b] {
                         let q = g * (old[b] - old[a]);
@@ -693,7 +727,7 @@ pub fn drain_with(
                 }
                 let coupling = |t: usize| {
                     let (a, b) = network.throat_pores(t);
-                    if unknown(a) && unknown(b) { water_conductance[t] } else { 0.0 }
+                    if unknown(a) && unknown(b) { throats.water_conductance[t] } else { 0.0 }
                 };
                 match solver {
                     ImplicitSolver::Iterative(cg) => cg.set_couplings(coupling),
@@ -744,7 +778,7 @@ pub fn drain_with(
                         .iter()
                         .map(|&(t, i, g)| {
                             let u = if fixed[i] { 0.0 } else { u(i) };
-                            theta * g * (p_gas - p0 - u) * dt / (network.area(t) * ell[t])
+                            theta * g * (p_gas - p0 - u) * dt / (throats.area[t] * ell[t])
                         })
                         .fold(0.0f64, f64::max)
                 };
@@ -932,7 +966,7 @@ pub fn drain_with(
                 for &(t, inner, outer) in &boundary_throats {
                     if !gas[inner] && !gas[outer] {
                         volumes.outflow +=
-                            water_conductance[t] * (pressure[inner] - old[outer]) * dt;
+                            throats.water_conductance[t] * (pressure[inner] - old[outer]) * dt;
                     }
                 }
                 flows.clear();
@@ -966,12 +1000,12 @@ pub fn drain_with(
         let mut arrived = Vec::new();
         let (mut swept_most, mut first) = (f64::NEG_INFINITY, usize::MAX);
         for (&(t, i, _), &q) in active.iter().zip(&flows) {
-            let swept = q * dt / (network.area(t) * ell[t]);
+            let swept = q * dt / (throats.area[t] * ell[t]);
             if swept > swept_most {
                 (swept_most, first) = (swept, t);
             }
             volumes.injected += q * dt;
-            ell[t] -= q * dt / network.area(t);
+            ell[t] -= q * dt / throats.area[t];
             if ell[t] <= 1e-9 * network.length(t) {
                 arrived.push((t, i));
             }
@@ -979,7 +1013,7 @@ pub fn drain_with(
         // A located arrival leaves at most ARRIVAL_TOLERANCE of the arriving throat: it is taken
         // at once and booked apart from the water balance (its water bypasses the update).
         if arrival_located && first != usize::MAX && ell[first] > 0.0 {
-            volumes.arrival_slivers += ell[first] * network.area(first);
+            volumes.arrival_slivers += ell[first] * throats.area[first];
             ell[first] = 0.0;
             arrived.push((first, water_end(first, &gas)));
         }
@@ -1006,7 +1040,7 @@ pub fn drain_with(
             events.push(event);
             pressure[i] = p_gas;
             for (_, j) in network.neighbours(i) {
-                water_sum[j] = water_sum_of(j, &gas);
+                water_sum[j] = water_sum_of(network, &throats.water_conductance, j, &gas);
             }
             for (u, j) in network.neighbours(i) {
                 if gas[j] {
@@ -1018,6 +1052,29 @@ pub fn drain_with(
             }
             if fixed[i] {
                 breakthrough = true;
+            }
+        }
+        // 6. The grains balanced against the pore pressures; the apertures follow.
+        if let Some(mechanics) = mechanics.as_deref_mut() {
+            for i in 0..n {
+                excess_now[i] = if gas[i] { p_gas - p0 } else { pressure[i] - p0 };
+            }
+            let moved = excess_now
+                .iter()
+                .zip(&balanced_at)
+                .map(|(now, then)| (now - then).abs())
+                .fold(0.0, f64::max);
+            if events.len() > events_balanced || moved > MECHANICS_PRESSURE_CHANGE * smallest_entry
+            {
+                let solve = mechanics.solve(steps, &excess_now)?;
+                balanced_at.copy_from_slice(&excess_now);
+                events_balanced = events.len();
+                mechanics_solves += 1;
+                mechanics_residual = mechanics_residual.max(solve.balance_residual);
+                throats.update(network, mechanics.apertures(), mu);
+                for (i, sum) in water_sum.iter_mut().enumerate() {
+                    *sum = water_sum_of(network, &throats.water_conductance, i, &gas);
+                }
             }
         }
     }
@@ -1033,7 +1090,7 @@ pub fn drain_with(
             let (a, b) = network.throat_pores(t);
             gas[a] || gas[b]
         })
-        .map(|t| network.area(t) * (network.length(t) - ell[t]))
+        .map(|t| throats.area[t] * (network.length(t) - ell[t]))
         .sum();
     Ok(Drainage {
         events,
@@ -1057,12 +1114,80 @@ pub fn drain_with(
                 Some(ImplicitSolver::Direct(direct)) => direct.reuse_iterations,
                 None => 0,
             },
+        mechanics_solves,
+        mechanics_residual,
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{Confinement, DEFAULT_COHESION, Injection, MechanicsParameters, SquareLattice};
+
+    /// A centre-injected L = 21 lattice at Ca* = 10 (λ = 0.3) and its deformable lattice.
+    fn deformable(modulus: f64, prestrain: f64) -> (Network, LatticeMechanics, DrainageParameters) {
+        let (size, lambda) = (21, 0.3);
+        let lattice = SquareLattice::report(size, lambda, Injection::Centre);
+        let net = lattice.build(3).unwrap();
+        let mechanics = LatticeMechanics::new(
+            &lattice,
+            &net,
+            MechanicsParameters {
+                constrained_modulus: modulus,
+                prestrain,
+                cohesion: DEFAULT_COHESION,
+                confinement: Confinement::RigidBox,
+            },
+        )
+        .unwrap();
+        let ca = 10.0 * lambda / (1.0 - lambda * lambda) / size as f64;
+        let params =
+            DrainageParameters::from_capillary_number(ca, size, 0.1e-6, 0.07, 1e-3, 0.0).unwrap();
+        (net, mechanics, params)
+    }
+
+    const IMPLICIT: DrainageControls = DrainageControls {
+        scheme: PressureScheme::Implicit { max_step: 1.0 },
+        ..DrainageControls::EXPLICIT
+    };
+
+    #[test]
+    fn very_stiff_grains_drain_like_the_rigid_lattice() {
+        let (net, mut mechanics, params) = deformable(1e15, 0.05);
+        let rigid = drain(&net, params, IMPLICIT).unwrap();
+        let soft =
+            drain_deforming(&net, params, IMPLICIT, DrainageHooks::default(), Some(&mut mechanics))
+                .unwrap();
+        let pores = |d: &Drainage| d.events.iter().map(|e| e.pore).collect::<Vec<_>>();
+        assert_eq!(pores(&soft), pores(&rigid));
+        assert!(soft.mechanics_solves >= soft.events.len());
+        assert_eq!(rigid.mechanics_solves, 0);
+    }
+
+    #[test]
+    fn soft_grains_open_throats_and_change_the_invasion() {
+        // E* = 1 GPa, ε0 = 5e-3 (N_f = 0.033): the balances converge, springs around the gas go
+        // into tension, and the invasion departs from the rigid one.
+        let (net, mut mechanics, params) = deformable(1e9, 5e-3);
+        let rigid = drain(&net, params, IMPLICIT).unwrap();
+        let soft =
+            drain_deforming(&net, params, IMPLICIT, DrainageHooks::default(), Some(&mut mechanics))
+                .unwrap();
+        assert!(soft.breakthrough);
+        assert!(soft.mechanics_residual <= 1e-10, "{}", soft.mechanics_residual);
+        assert!(mechanics.open_count() > 0);
+        let opened = (0..net.throat_count())
+            .filter(|&t| mechanics.apertures()[t] > net.aperture(t) * (1.0 + 1e-3))
+            .count();
+        assert!(opened > 0);
+        assert_ne!(soft.gas, rigid.gas);
+        // A deforming run does not checkpoint yet: an error, not a silent run.
+        let mut write = |_: &DrainageCheckpoint| Ok(());
+        let hooks =
+            DrainageHooks { checkpoint: Some((10, &mut write)), ..DrainageHooks::default() };
+        let e = drain_deforming(&net, params, IMPLICIT, hooks, Some(&mut mechanics)).unwrap_err();
+        assert!(e.to_string().contains("checkpoint"), "{e}");
+    }
 
     /// The quadratic's root against the model evaluated directly: g Δt (P − u(Δt)) = volume.
     #[test]
