@@ -3,19 +3,21 @@
 //!
 //! ```text
 //! cargo run --release -p pore-network --example dissociate -- [--preset fig94|fig95|fig96|fig97]
-//!     [--beta B] [--size L] [--duration S] [--rigid] [--csv RECORDS.csv] [--events EVENTS.csv]
+//!     [--beta B] [--size L] [--duration S] [--rigid | --prestrain ε0 --modulus E*]
+//!     [--csv RECORDS.csv] [--events EVENTS.csv]
 //! ```
 //!
 //! Defaults: Fig 95 (100×100, λ = 0.1, ΔT = 1.5 °C), β = 1, at most 100 s; the run stops
 //! once the hydrate is used up (or at P_eq) and no meniscus is driven. The lattice deforms
-//! (the preset's E*, ε0) unless `--rigid`. RECORDS.csv has one row per
+//! (the preset's E* and ε0, or those given) unless `--rigid`. RECORDS.csv has one row per
 //! step: `time,tracked_gas_pressure,adjacent_water_pressure,mean_gas_pressure,
 //! tracked_gas_moles,gas_moles,hydrate_moles,largest_water_overpressure,gas_pores`;
 //! EVENTS.csv `time,pore,throat,gas_pressure`.
 
 use hydrate_kinetics::{KimBishnoi, Kwon2006};
 use pore_network::{
-    DissociationControls, DissociationPhysics, DissociationScene, write_atomically,
+    DissociationControls, DissociationPhysics, DissociationScene, FR_SHARE, fracture_share,
+    write_atomically,
 };
 use seep_core::eos::IdealGas;
 use std::fmt::Write as _;
@@ -34,6 +36,7 @@ fn run(args: &[String]) -> Result<String, String> {
     let (mut preset, mut beta, mut size, mut duration) = ("fig95".to_string(), 1.0, None, 100.0);
     let (mut csv, mut events_csv) = (None::<String>, None::<String>);
     let mut rigid = false;
+    let (mut prestrain, mut modulus) = (None, None);
     let mut i = 0;
     while i < args.len() {
         if args[i] == "--rigid" {
@@ -48,6 +51,8 @@ fn run(args: &[String]) -> Result<String, String> {
             "--beta" => beta = value()?.parse().map_err(|e| bad(&e))?,
             "--size" => size = Some(value()?.parse::<usize>().map_err(|e| bad(&e))?),
             "--duration" => duration = value()?.parse().map_err(|e| bad(&e))?,
+            "--prestrain" => prestrain = Some(value()?.parse::<f64>().map_err(|e| bad(&e))?),
+            "--modulus" => modulus = Some(value()?.parse::<f64>().map_err(|e| bad(&e))?),
             "--csv" => csv = Some(value()?),
             "--events" => events_csv = Some(value()?),
             other => return Err(format!("unknown argument {other}")),
@@ -64,10 +69,14 @@ fn run(args: &[String]) -> Result<String, String> {
     if let Some(l) = size {
         scene.lattice.size = l;
     }
+    if let Some(m) = scene.mechanics.as_mut() {
+        m.prestrain = prestrain.unwrap_or(m.prestrain);
+        m.constrained_modulus = modulus.unwrap_or(m.constrained_modulus);
+    }
     if rigid {
         scene.mechanics = None;
     }
-    let (_, params) = scene.build().map_err(|e| e.to_string())?;
+    let (network, params) = scene.build().map_err(|e| e.to_string())?;
     let eos = IdealGas::methane();
     let physics = DissociationPhysics {
         kinetics: KimBishnoi::CLARKE_BISHNOI_2001,
@@ -115,6 +124,12 @@ fn run(args: &[String]) -> Result<String, String> {
         write_atomically(&path, out.as_bytes()).map_err(|e| e.to_string())?;
     }
     let (low, high) = scene.capillary_bounds();
+    let share = fracture_share(
+        &network,
+        run.events.iter().map(|e| (e.throat, e.aperture)),
+        scene.lattice.disorder,
+    )
+    .map_err(|e| e.to_string())?;
     let t_p = median(run.relaxation_times(1.0));
     let t_d = median(run.buildup_times.clone());
     Ok(format!(
@@ -124,7 +139,8 @@ fn run(args: &[String]) -> Result<String, String> {
          max p_g/P_eq = {:.6}\n\
          t_p median {t_p:.3e} s, t_d median {t_d:.3e} s, ratio {:.3e}; methane imbalance {:.1e}\n\
          wall {wall:.2} s ({:.1} µs per step, {} factorisations, {} reuse iterations); \
-         {} lattice balances (worst residual {:.1e}), {} springs open at the end",
+         {} lattice balances (worst residual {:.1e}), {} springs open at the end; \
+         {:.3} of the invasions through throats opened by more than λ (FR at ≥ {FR_SHARE})",
         scene.lattice.size,
         run.events.len(),
         run.steps,
@@ -144,6 +160,7 @@ fn run(args: &[String]) -> Result<String, String> {
         run.mechanics_solves,
         run.mechanics_residual,
         run.records.last().map_or(0, |r| r.open_springs),
+        share,
     ))
 }
 

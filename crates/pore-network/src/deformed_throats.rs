@@ -42,6 +42,14 @@ impl Throats {
     }
 }
 
+/// The flow apertures of a deformed lattice: each throat's `network` aperture times the
+/// relative change of the lattice's aperture since `start`, r = r_net · r_lattice / r_start. So
+/// a network whose flow apertures differ from the lattice's (the partially drained boundary:
+/// k and A ÷ 10³) keeps that difference while its grains move [m].
+pub(crate) fn flow_apertures(network: &Network, start: &[f64], lattice: &[f64]) -> Vec<f64> {
+    (0..network.throat_count()).map(|t| network.aperture(t) * (lattice[t] / start[t])).collect()
+}
+
 /// Σ G over pore `i`'s water neighbours.
 pub(crate) fn water_sum_of(
     network: &Network,

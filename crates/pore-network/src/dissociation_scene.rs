@@ -104,12 +104,15 @@ impl DissociationScene {
     }
 
     /// Fig 97: Fig 96 with λ = 0.05, E* = 1.85 GPa and the crystals concentrated at the centre
-    /// (spread 0.3).
+    /// (spread 0.3). The report gives no confinement for Fig 97; ε0 = 10⁻³ here (at Fig 94's
+    /// 0.01, β = 10 moves the apertures by ≈ 1.3 % of r̄ against a 5 % disorder and nothing
+    /// opens; `docs/pore-network.md`).
     pub fn fig97(beta: f64) -> Self {
         let mut s = Self::fig96(beta);
         s.lattice.disorder = 0.05;
         if let Some(m) = s.mechanics.as_mut() {
             m.constrained_modulus = 1.85e9;
+            m.prestrain = 1e-3;
         }
         s.hydrate.spread = 0.3;
         s.seed = 97;
@@ -138,8 +141,12 @@ impl DissociationScene {
         controls: DissociationControls,
     ) -> Result<Dissociation, Error> {
         let (network, params) = self.build()?;
+        // The grains see the lattice's own apertures; the boundary's narrowing is a flow
+        // property (k and A ÷ 10³) and follows their relative change.
         let mut lattice = match self.mechanics {
-            Some(m) => Some(LatticeMechanics::new(&self.lattice, &network, m)?),
+            Some(m) => {
+                Some(LatticeMechanics::new(&self.lattice, &self.lattice.build(self.seed)?, m)?)
+            }
             None => None,
         };
         dissociate_deforming(&network, &params, physics, controls, lattice.as_mut())

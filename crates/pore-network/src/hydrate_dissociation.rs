@@ -25,7 +25,7 @@
 //! starts again from the explicit water-pressure limit and at most doubles each step, so the
 //! pressure transient (t_p) is resolved and the slow build-up (t_d) is crossed in few steps.
 
-use crate::deformed_throats::{Throats, water_sum_of};
+use crate::deformed_throats::{Throats, flow_apertures, water_sum_of};
 use crate::front::Front;
 use crate::implicit_pressure::ImplicitPressure;
 use crate::union_find::UnionFind;
@@ -119,6 +119,10 @@ pub struct DissociationEvent {
     pub throat: usize,
     /// Pressure of the invading cluster at the start of that step [Pa].
     pub gas_pressure: f64,
+    /// Water pressure of the invaded pore at the start of that step [Pa].
+    pub water_pressure: f64,
+    /// The throat's (flow) aperture when it was invaded, deformed on a deformable lattice [m].
+    pub aperture: f64,
 }
 
 /// The result of [`dissociate`].
@@ -319,8 +323,10 @@ pub fn dissociate(
 /// [`dissociate`] on a deformable lattice: after every invasion, and whenever a pore pressure
 /// has moved by more than 10⁻³ of the smallest entry pressure since the last balance, the
 /// grains are balanced against the pore pressures (gas pores at their cluster's pressure) and
-/// the run continues with the deformed apertures (entry pressures, areas, conductances).
-/// `mechanics` must be built on `network`.
+/// the run continues with the deformed apertures (entry pressures, areas, conductances): each
+/// throat's aperture in `network` times the relative change of the lattice's since the start.
+/// `mechanics` must be built on the same lattice (its apertures may differ from the network's,
+/// as the partially drained boundary's do).
 pub fn dissociate_deforming(
     network: &Network,
     params: &DissociationParameters,
@@ -350,6 +356,10 @@ pub fn dissociate_deforming(
     // smallest entry pressure (the scale of a pressure change worth a new balance) [Pa].
     let (mut excess_now, mut balanced_at) = (vec![0.0; n], vec![0.0; n]);
     let smallest_entry = throats.entry.iter().copied().fold(f64::INFINITY, f64::min);
+    // The lattice's apertures at the start: flow apertures follow their relative change.
+    let lattice_start: Vec<f64> = mechanics.as_ref().map_or(Vec::new(), |m| m.apertures().to_vec());
+    // The current flow apertures [m].
+    let mut apertures = network.data().throat_aperture.clone();
     let (mut mechanics_solves, mut mechanics_residual, mut open_springs) = (0, 0.0f64, 0);
     let storage: Vec<f64> = (0..n).map(|i| c_t * network.volume(i)).collect();
     // The explicit water-pressure limit: the first step after an invasion.
@@ -417,7 +427,9 @@ pub fn dissociate_deforming(
     let mut dissociated = vec![0.0; params.hydrate_pores.len()];
     let mut roots: Vec<usize> = Vec::new();
     let mut active: Vec<(usize, usize, usize, f64)> = Vec::new(); // throat, water pore, root, g
-    let mut arrived: Vec<(usize, usize, usize)> = Vec::new(); // throat, water pore, gas pore
+    // Throat, water pore, gas pore, the water pore's overpressure at the start of the step.
+    let mut arrived: Vec<(usize, usize, usize, f64)> = Vec::new();
+    let mut u_start = vec![0.0; n];
 
     let mut records = Vec::new();
     let mut events: Vec<DissociationEvent> = Vec::new();
@@ -621,6 +633,7 @@ pub fn dissociate_deforming(
             }
         }
         largest_change = 0.0;
+        u_start.copy_from_slice(&u);
         if scale > 0.0 {
             // The factorisation of the last invasion's couplings preconditions the steps until
             // the next one (only Δt, θ and the storage diagonal change); refactorised when that
@@ -678,7 +691,7 @@ pub fn dissociate_deforming(
             clusters.volume[r] += swept;
             if ell[t] <= ARRIVAL_SNAP * network.length(t) {
                 let (a, b) = network.throat_pores(t);
-                arrived.push((t, i, if a == i { b } else { a }));
+                arrived.push((t, i, if a == i { b } else { a }, u_start[i]));
             }
         }
         // 7. Dissociation over the step, held at or below (1 − margin) P_eq per cluster: the
@@ -721,9 +734,9 @@ pub fn dissociate_deforming(
         steps += 1;
         last_dt = dt;
         // 8. Invasions: the water pore becomes gas and joins (and merges) the clusters around.
-        arrived.sort_unstable();
+        arrived.sort_unstable_by_key(|a| a.0);
         let mut invaded_now = false;
-        for &(t, i, g_end) in &arrived {
+        for &(t, i, g_end, u_before) in &arrived {
             if gas[i] {
                 continue;
             }
@@ -759,7 +772,14 @@ pub fn dissociate_deforming(
                 }
                 water_sum[j] = water_sum_of(network, &throats.water_conductance, j, &gas);
             }
-            events.push(DissociationEvent { time, pore: i, throat: t, gas_pressure: p_gas[r] });
+            events.push(DissociationEvent {
+                time,
+                pore: i,
+                throat: t,
+                gas_pressure: p_gas[r],
+                water_pressure: p0 + u_before,
+                aperture: apertures[t],
+            });
             breakthrough |= fixed[i];
             invaded_now = true;
         }
@@ -788,7 +808,8 @@ pub fn dissociate_deforming(
                 mechanics_solves += 1;
                 mechanics_residual = mechanics_residual.max(solve.balance_residual);
                 open_springs = solve.open;
-                throats.update(network, mechanics.apertures(), params.viscosity);
+                apertures = flow_apertures(network, &lattice_start, mechanics.apertures());
+                throats.update(network, &apertures, params.viscosity);
                 for (i, sum) in water_sum.iter_mut().enumerate() {
                     *sum = water_sum_of(network, &throats.water_conductance, i, &gas);
                 }

@@ -36,6 +36,7 @@ mod dissociation_scene;
 mod drainage_checkpoint;
 mod error;
 mod fractal_dimension;
+mod fracture_regime;
 mod front;
 mod huge_pages;
 mod hydrate_dissociation;
@@ -71,6 +72,7 @@ pub use error::Error;
 pub use fractal_dimension::{
     FractalFit, box_counting_dimension, box_sizes, mass_radius_dimension, sandbox_dimension,
 };
+pub use fracture_regime::{FR_SHARE, classify_deformable, fracture_share};
 pub use hydrate_dissociation::{
     Dissociation, DissociationControls, DissociationEvent, DissociationParameters,
     DissociationPhysics, DissociationRecord, dissociate, dissociate_deforming, partially_drained,

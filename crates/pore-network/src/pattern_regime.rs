@@ -19,6 +19,9 @@ pub enum Regime {
     CapillaryFingering,
     /// Viscous fingering: thin fingers that trap little water (D_f ≈ 1.64).
     ViscousFingering,
+    /// Fracturing: on a deformable lattice, most invasions went through throats the grains
+    /// opened, below their undeformed entry pressure (`classify_deformable`; D_f ≈ 1.43).
+    Fracturing,
     /// The trapped fraction cannot tell: invasion percolation on the same lattice (the CF
     /// reference) traps no water, so "at least half of it" holds for any pattern.
     Undetermined,

@@ -77,6 +77,12 @@ pub fn verification_cases() -> Vec<Case> {
             run: crate::verify_dissociation::timescales,
         },
         Case {
+            name: "pore-network/fig97-fracture",
+            spec_id: "NET-7",
+            in_quick: true,
+            run: crate::verify_dissociation::fig97_fracture,
+        },
+        Case {
             name: "pore-network/dissociation-methane-balance",
             spec_id: "NET-6",
             in_quick: true,

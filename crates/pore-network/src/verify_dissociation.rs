@@ -2,7 +2,10 @@
 //! capillary bounds with self-preservation at every step, the Fig 95 timescale contrast, and the
 //! methane balance of a Fig 94 run.
 
-use crate::{Dissociation, DissociationControls, DissociationPhysics, DissociationScene};
+use crate::{
+    Dissociation, DissociationControls, DissociationPhysics, DissociationScene, FR_SHARE,
+    fracture_share,
+};
 use hydrate_kinetics::{KimBishnoi, Kwon2006};
 use rayon::prelude::*;
 use seep_core::eos::IdealGas;
@@ -215,6 +218,57 @@ pub(crate) fn timescales(mode: Mode) -> Result<Outcome, String> {
                 ),
             ],
         }))
+}
+
+/// NET-7, Fig 97: on the deformable lattice, the less permeable sample (β = 10) is invaded by
+/// fracture opening and the more permeable one (β = 1) by fingering — by the FR classifier
+/// (`classify_deformable`: FR when at least half the invasions went through throats the grains
+/// opened by more than the disorder λ, L705).
+pub(crate) fn fig97_fracture(mode: Mode) -> Result<Outcome, String> {
+    let results: Vec<(f64, Dissociation, f64, f64)> = [1.0, 10.0]
+        .par_iter()
+        .map(|&beta| {
+            let scene = sized(DissociationScene::fig97(beta), mode);
+            let (network, _) = scene.build().map_err(|e| e.to_string())?;
+            let (d, seconds) = run(&scene)?;
+            let share = fracture_share(
+                &network,
+                d.events.iter().map(|e| (e.throat, e.aperture)),
+                scene.lattice.disorder,
+            )
+            .map_err(|e| e.to_string())?;
+            Ok((beta, d, share, seconds))
+        })
+        .collect::<Result<_, String>>()?;
+    let fractured = |share: f64| share >= FR_SHARE;
+    let wrong = usize::from(fractured(results[0].2)) + usize::from(!fractured(results[1].2));
+    let rows: Vec<String> = results
+        .iter()
+        .map(|(beta, d, share, seconds)| {
+            format!(
+                "β = {beta}: {:.3} of {} invasions through throats opened by > λ ({}), {} \
+                 springs open, p_ex {:.4} MPa, {seconds:.1} s",
+                share,
+                d.events.len(),
+                if fractured(*share) { "FR" } else { "fingering" },
+                d.records.last().map_or(0, |r| r.open_springs),
+                d.peak_mean_overpressure / 1e6
+            )
+        })
+        .collect();
+    let l = sized(DissociationScene::fig97(1.0), mode).lattice.size;
+    Ok(Outcome::new(
+        "samples of Fig 97 misclassified (β = 10 must be FR, β = 1 not) [-]",
+        0.0,
+        wrong as f64,
+        wrong as f64,
+        0.0,
+    )
+    .with_detail(format!(
+        "{l}×{l}, λ = 0.05, E* = 1.85 GPa, ε0 = 1e-3 (our choice, the report gives none), \
+         crystals near the centre: {}.",
+        rows.join("; ")
+    )))
 }
 
 /// NET-6: methane in hydrate + gas over a Fig 94 run (ΔT = 10 °C, λ = 0.2) is conserved to

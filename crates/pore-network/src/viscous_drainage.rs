@@ -13,7 +13,7 @@
 //! runs ahead of Q·t every meniscus is held (p_g at the lowest threshold) while the water relaxes.
 
 use crate::arrival_model::{ArrivalModel, model_root};
-use crate::deformed_throats::{Throats, water_sum_of};
+use crate::deformed_throats::{Throats, flow_apertures, water_sum_of};
 use crate::drainage_checkpoint::{
     CheckpointSolver, DRAINAGE_CHECKPOINT_FORMAT, DRAINAGE_CHECKPOINT_VERSION, DrainageCheckpoint,
     network_fingerprint, settings,
@@ -185,6 +185,14 @@ pub struct DrainageEvent {
     pub gas_pressure: f64,
     /// Water pressure of the pore just before it was invaded [Pa].
     pub water_pressure: f64,
+    /// The throat's aperture when it was invaded (deformed on a deformable lattice) [m]; NaN
+    /// in checkpoints written before this field existed.
+    #[serde(default = "not_recorded")]
+    pub aperture: f64,
+}
+
+fn not_recorded() -> f64 {
+    f64::NAN
 }
 
 /// Volumes of the run, for the mass balance [m³].
@@ -356,7 +364,8 @@ pub fn drain_with(
 /// p_g) — after every invasion and whenever a pore pressure has moved by more than 10⁻³ of the
 /// smallest entry pressure since the last balance — and the next step uses the deformed
 /// apertures (entry pressures, areas, conductances), so the invasion order follows them.
-/// `mechanics` must be built on `network`. Checkpoints of a deforming run are not written yet
+/// `mechanics` must be built on the same lattice (flow apertures: the network's times the
+/// lattice's relative change since the start). Checkpoints of a deforming run are not written yet
 /// (an error).
 pub fn drain_deforming(
     network: &Network,
@@ -396,6 +405,10 @@ pub fn drain_deforming(
     // entry pressure (the scale of a change worth a new balance) [Pa], the invasions balanced.
     let (mut excess_now, mut balanced_at) = (vec![0.0; n], vec![0.0; n]);
     let smallest_entry = throats.entry.iter().copied().fold(f64::INFINITY, f64::min);
+    // The lattice's apertures at the start: flow apertures follow their relative change.
+    let lattice_start: Vec<f64> = mechanics.as_ref().map_or(Vec::new(), |m| m.apertures().to_vec());
+    // The current flow apertures [m].
+    let mut apertures = network.data().throat_aperture.clone();
     let (mut mechanics_solves, mut mechanics_residual, mut events_balanced) = (0, 0.0f64, 0);
     // Storage c_t V per pore [m³/Pa].
     let storage_capacity: Vec<f64> = (0..n).map(|i| c_t * network.volume(i)).collect();
@@ -1033,6 +1046,7 @@ pub fn drain_deforming(
                 time,
                 gas_pressure: p_gas,
                 water_pressure: pressure[i],
+                aperture: apertures[t],
             };
             if let Some(progress) = hooks.progress.as_mut() {
                 progress(&event);
@@ -1071,7 +1085,8 @@ pub fn drain_deforming(
                 events_balanced = events.len();
                 mechanics_solves += 1;
                 mechanics_residual = mechanics_residual.max(solve.balance_residual);
-                throats.update(network, mechanics.apertures(), mu);
+                apertures = flow_apertures(network, &lattice_start, mechanics.apertures());
+                throats.update(network, &apertures, mu);
                 for (i, sum) in water_sum.iter_mut().enumerate() {
                     *sum = water_sum_of(network, &throats.water_conductance, i, &gas);
                 }
