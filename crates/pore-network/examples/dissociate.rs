@@ -124,6 +124,7 @@ fn run(args: &[String]) -> Result<String, String> {
         write_atomically(&path, out.as_bytes()).map_err(|e| e.to_string())?;
     }
     let (low, high) = scene.capillary_bounds();
+    let n_f = scene.fracturing_number().map_err(|e| e.to_string())?;
     let share = fracture_share(
         &network,
         run.events.iter().map(|e| (e.throat, e.aperture)),
@@ -140,7 +141,8 @@ fn run(args: &[String]) -> Result<String, String> {
          t_p median {t_p:.3e} s, t_d median {t_d:.3e} s, ratio {:.3e}; methane imbalance {:.1e}\n\
          wall {wall:.2} s ({:.1} µs per step, {} factorisations, {} reuse iterations); \
          {} lattice balances (worst residual {:.1e}), {} springs open at the end; \
-         {:.3} of the invasions through throats opened by more than λ (FR at ≥ {FR_SHARE})",
+         {:.3} of the invasions through throats opened by more than λ (FR at ≥ {FR_SHARE}); \
+         N_f = γa/(λ r̄² E* √ε0) = {n_f:?}",
         scene.lattice.size,
         run.events.len(),
         run.steps,

@@ -1,10 +1,14 @@
-//! The Ca*–λ phase diagram (Fig 90) as CSV, runnable in shards for cluster job arrays:
+//! The Ca*–λ phase diagram (Fig 90), or with `--fracturing` the Ca*–N_f diagram of a deformable
+//! lattice (Fig 91), as CSV, runnable in shards for cluster job arrays:
 //!
 //! ```text
 //! cargo run --release -p pore-network --example phase_diagram -- [--size L] [--seeds N]
-//!     [--ca-stars A,B,..] [--disorders X,Y,..] [--shard i/n] [--resume] --out SHARD.csv
+//!     [--ca-stars A,B,..] [--disorders X,Y,..] [--fracturing N1,N2,..] [--shard i/n]
+//!     [--resume] --out SHARD.csv
 //! ```
 //!
+//! With `--fracturing`, the grid is Ca* × N_f at the first disorder (E* = 1 GPa, ε0 from
+//! Eq 46; the CSV's regime is then CF, VF or FR). Otherwise:
 //! Grid: Ca* = 0.01 … 100 (half decades) × λ = 0.1, 0.2, 0.3, 0.45, 0.6, 0.8 unless given,
 //! `--seeds` seeds per point (default 1), L = 200 by default. Shard i of n runs points k with
 //! k mod n = i; the CSV rows carry the point index so shards can be concatenated. Each point's
@@ -13,7 +17,7 @@
 //! what the uninterrupted run would have written, apart from the wall-time column of the
 //! points run again. On a terminal a progress line counts the points.
 
-use pore_network::{phase_grid, run_phase_diagram_in, write_atomically};
+use pore_network::{fracture_grid, phase_grid, run_phase_diagram_in, write_atomically};
 use std::io::{IsTerminal, Write as _};
 use std::process::ExitCode;
 
@@ -23,6 +27,7 @@ fn run(args: &[String]) -> Result<String, String> {
     let mut resume = false;
     let mut ca_stars: Vec<f64> = (0..=8).map(|k| 10f64.powf(-2.0 + 0.5 * k as f64)).collect();
     let mut disorders = vec![0.1, 0.2, 0.3, 0.45, 0.6, 0.8];
+    let mut fracturing: Option<Vec<f64>> = None;
     let list = |value: &str, name: &str| -> Result<Vec<f64>, String> {
         value.split(',').map(|v| v.trim().parse().map_err(|e| format!("{name}: {e}"))).collect()
     };
@@ -45,12 +50,16 @@ fn run(args: &[String]) -> Result<String, String> {
             "--out" => out = Some(value.clone()),
             "--ca-stars" => ca_stars = list(value, "--ca-stars")?,
             "--disorders" => disorders = list(value, "--disorders")?,
+            "--fracturing" => fracturing = Some(list(value, "--fracturing")?),
             other => return Err(format!("unknown argument {other}")),
         }
         i += 2;
     }
     let out = out.ok_or("--out SHARD.csv is required")?;
-    let points = phase_grid(&ca_stars, &disorders, seeds, 1000);
+    let points = match &fracturing {
+        Some(numbers) => fracture_grid(&ca_stars, numbers, disorders[0], seeds, 1000),
+        None => phase_grid(&ca_stars, &disorders, seeds, 1000),
+    };
     let points_dir = format!("{out}.points");
     let terminal = std::io::stderr().is_terminal();
     // Called from worker threads at once: show the most points seen done so far.

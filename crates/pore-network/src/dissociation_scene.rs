@@ -134,6 +134,23 @@ impl DissociationScene {
         Ok((network, params))
     }
 
+    /// The fracturing number of the scene's grains, Eq 46 generalised to r̄ ≠ a:
+    /// N_f = γ a/(λ r̄² E* ε0^½) = (a/r̄)² · γ/(λ a E* ε0^½) — the pressure push after a pore
+    /// drains is (2γ/r̄) a² and the opening it must make is λ r̄ (`docs/pore-network.md`);
+    /// `None` on a rigid lattice [-].
+    pub fn fracturing_number(&self) -> Result<Option<f64>, Error> {
+        let Some(m) = self.mechanics else { return Ok(None) };
+        let (a, r) = (self.lattice.pore_size, self.lattice.mean_aperture);
+        let eq46 = capillary_core::fracturing_number_deformable(
+            self.lattice.surface_tension,
+            self.lattice.disorder,
+            a,
+            m.constrained_modulus,
+            m.prestrain,
+        )?;
+        Ok(Some(eq46 * (a / r) * (a / r)))
+    }
+
     /// Builds and runs the scene (on the deformable lattice when `mechanics` is set).
     pub fn run(
         &self,

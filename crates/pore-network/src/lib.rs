@@ -92,8 +92,8 @@ pub use network_file::{
 };
 pub use pattern_regime::{CF_TRAPPING_SHARE, PatternFeatures, Regime, classify, pattern_features};
 pub use phase_diagram::{
-    PHASE_CSV_HEADER, PhasePoint, PhaseResult, phase_grid, run_phase_diagram, run_phase_diagram_in,
-    run_phase_point,
+    PHASE_CSV_HEADER, PHASE_DIAGRAM_MODULUS, PhasePoint, PhaseResult, fracture_grid, phase_grid,
+    run_phase_diagram, run_phase_diagram_in, run_phase_point,
 };
 pub use single_phase_flow::{SinglePhaseFlow, SinglePhaseFlowSolver, single_phase_flow};
 pub use square_lattice::{Injection, SquareLattice};

@@ -1,14 +1,17 @@
-//! The Ca*–λ phase diagram of drainage in a rigid medium (Fig 90): one viscous-drainage run per
-//! point, each from its own seed, in parallel with rayon, runnable in shards, and resumable:
+//! The phase diagrams of drainage: Ca*–λ in a rigid medium (Fig 90) and Ca*–N_f in a deformable
+//! one (Fig 91, points with a fracturing number): one viscous-drainage run per point, each from
+//! its own seed, in parallel with rayon, runnable in shards, and resumable:
 //! [`run_phase_diagram_in`] writes each point's CSV row to its own file as it finishes and, on
 //! resume, reads back the rows already written instead of running their points again.
 
 use crate::{
-    DrainageControls, DrainageParameters, Error, Injection, InvasionOptions, PatternFeatures,
-    PressureScheme, Regime, SquareLattice, StopAt, classify, drain, invade, pattern_features,
-    write_atomically,
+    Confinement, DEFAULT_COHESION, DrainageControls, DrainageHooks, DrainageParameters, Error,
+    Injection, InvasionOptions, LatticeMechanics, MechanicsParameters, PatternFeatures,
+    PressureScheme, Regime, SquareLattice, StopAt, classify_deformable, drain, drain_deforming,
+    fracture_share, invade, pattern_features, write_atomically,
 };
 use rayon::prelude::*;
+use seep_core::{Allowed, require};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -22,7 +25,16 @@ pub struct PhasePoint {
     pub disorder: f64,
     /// Lattice seed.
     pub seed: u64,
+    /// Fracturing number N_f (Eq 46) of a deformable lattice, or `None` for a rigid one. The
+    /// grains have E* = [`PHASE_DIAGRAM_MODULUS`] in a rigid box; the prestrain comes from
+    /// Eq 46, ε0 = (γ/(λ a E* N_f))² (an error outside (0, 1)) [-].
+    pub fracturing_number: Option<f64>,
 }
+
+/// The constrained modulus E* of the deformable points [Pa]: stiff enough that the start-up
+/// pressure of point injection at Ca* ≈ 10 (≈ 66 MPa) does not crush the grains
+/// (`docs/pore-network.md`), so N_f is set through the prestrain.
+pub const PHASE_DIAGRAM_MODULUS: f64 = 1e9;
 
 /// The outcome at one point.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,6 +49,13 @@ pub struct PhaseResult {
     pub ip_trapped_fraction: f64,
     /// The regime.
     pub regime: Regime,
+    /// Prestrain ε0 of the deformable lattice (NaN for a rigid point) [-].
+    pub prestrain: f64,
+    /// Share of the invasions through throats opened by more than λ ([`fracture_share`]; 0 on
+    /// a rigid lattice) [-].
+    pub fracture_share: f64,
+    /// Springs in tension at breakthrough (0 on a rigid lattice).
+    pub open_springs: usize,
     /// Wall time of the drainage run [s].
     pub seconds: f64,
 }
@@ -49,16 +68,53 @@ pub fn phase_grid(
     seeds: usize,
     base_seed: u64,
 ) -> Vec<PhasePoint> {
+    let outer = disorders.iter().map(|&disorder| (disorder, None));
+    grid(outer, ca_stars, seeds, base_seed)
+}
+
+/// The points of a Ca*–N_f grid at disorder `disorder` (Fig 91), `seeds` seeds each; point k
+/// has seed `base_seed + k`.
+pub fn fracture_grid(
+    ca_stars: &[f64],
+    fracturing_numbers: &[f64],
+    disorder: f64,
+    seeds: usize,
+    base_seed: u64,
+) -> Vec<PhasePoint> {
+    let outer = fracturing_numbers.iter().map(|&n_f| (disorder, Some(n_f)));
+    grid(outer, ca_stars, seeds, base_seed)
+}
+
+/// `outer` (λ, N_f) × `ca_stars` × `seeds`, in that nesting; point k has seed `base_seed + k`.
+fn grid(
+    outer: impl Iterator<Item = (f64, Option<f64>)>,
+    ca_stars: &[f64],
+    seeds: usize,
+    base_seed: u64,
+) -> Vec<PhasePoint> {
     let mut points = Vec::new();
-    for &disorder in disorders {
+    for (disorder, fracturing_number) in outer {
         for &ca in ca_stars {
             for _ in 0..seeds {
                 let seed = base_seed + points.len() as u64;
-                points.push(PhasePoint { modified_capillary_number: ca, disorder, seed });
+                points.push(PhasePoint {
+                    modified_capillary_number: ca,
+                    disorder,
+                    seed,
+                    fracturing_number,
+                });
             }
         }
     }
     points
+}
+
+/// Eq 46 inverted: the prestrain ε0 = (γ/(λ a E* N_f))² of a deformable point [-].
+fn prestrain(lattice: &SquareLattice, n_f: f64) -> Result<f64, Error> {
+    let n_f = require("fracturing_number", n_f, "-", Allowed::POSITIVE)?;
+    let root = lattice.surface_tension
+        / (lattice.disorder * lattice.pore_size * PHASE_DIAGRAM_MODULUS * n_f);
+    Ok(require("prestrain", root * root, "-", Allowed::open(0.0, 1.0))?)
 }
 
 /// Eq 48 inverted: the capillary number Ca = Ca* χ(λ)/L of a point on an L×L lattice (the
@@ -87,7 +143,35 @@ pub fn run_phase_point(size: usize, point: PhasePoint) -> Result<PhaseResult, Er
         scheme: PressureScheme::Implicit { max_step: 1.0 },
         ..DrainageControls::EXPLICIT
     };
-    let run = drain(&network, params, controls)?;
+    let (run, prestrain, share, open_springs) = match point.fracturing_number {
+        None => (drain(&network, params, controls)?, f64::NAN, 0.0, 0),
+        Some(n_f) => {
+            let prestrain = prestrain(&lattice, n_f)?;
+            let mut mechanics = LatticeMechanics::new(
+                &lattice,
+                &network,
+                MechanicsParameters {
+                    constrained_modulus: PHASE_DIAGRAM_MODULUS,
+                    prestrain,
+                    cohesion: DEFAULT_COHESION,
+                    confinement: Confinement::RigidBox,
+                },
+            )?;
+            let run = drain_deforming(
+                &network,
+                params,
+                controls,
+                DrainageHooks::default(),
+                Some(&mut mechanics),
+            )?;
+            let share = fracture_share(
+                &network,
+                run.events.iter().map(|e| (e.throat, e.aperture)),
+                point.disorder,
+            )?;
+            (run, prestrain, share, mechanics.open_count())
+        }
+    };
     let features = pattern_features(&network, &run.gas, size)?;
     let ip = invade(&network, InvasionOptions { trapping: true, stop: StopAt::Breakthrough })?;
     let ip_gas: Vec<bool> = (0..network.pore_count()).map(|p| ip.is_invaded(p)).collect();
@@ -95,9 +179,12 @@ pub fn run_phase_point(size: usize, point: PhasePoint) -> Result<PhaseResult, Er
     Ok(PhaseResult {
         point,
         capillary_number: ca,
-        regime: classify(&features, ip_trapped),
+        regime: classify_deformable(&features, ip_trapped, share),
         features,
         ip_trapped_fraction: ip_trapped,
+        prestrain,
+        fracture_share: share,
+        open_springs,
         seconds: start.elapsed().as_secs_f64(),
     })
 }
@@ -125,13 +212,18 @@ fn shard_points(count: usize, shard: usize, shards: usize) -> Result<Vec<usize>,
 }
 
 /// The header of the phase-diagram CSV ([`PhaseResult::csv_row`]).
-pub const PHASE_CSV_HEADER: &str = "point,disorder,modified_capillary_number,capillary_number,seed,regime,trapped_fraction,ip_trapped_fraction,box_dimension,sandbox_dimension,invaded_fraction,front_roughness,seconds";
+pub const PHASE_CSV_HEADER: &str = "point,disorder,modified_capillary_number,capillary_number,seed,fracturing_number,regime,trapped_fraction,ip_trapped_fraction,box_dimension,sandbox_dimension,invaded_fraction,front_roughness,prestrain,fracture_share,open_springs,seconds";
 
-/// The first five columns of point `k`'s row: what identifies the point (Ca carries L).
+/// The first six columns of point `k`'s row: what identifies the point (Ca carries L; N_f is
+/// NaN for a rigid point).
 fn row_key(k: usize, point: PhasePoint, capillary_number: f64) -> String {
     format!(
-        "{k},{:?},{:?},{:?},{}",
-        point.disorder, point.modified_capillary_number, capillary_number, point.seed
+        "{k},{:?},{:?},{:?},{},{:?}",
+        point.disorder,
+        point.modified_capillary_number,
+        capillary_number,
+        point.seed,
+        point.fracturing_number.unwrap_or(f64::NAN)
     )
 }
 
@@ -143,7 +235,7 @@ impl PhaseResult {
         let f = &self.features;
         let _ = write!(
             row,
-            ",{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            ",{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{},{:?}",
             self.regime,
             f.trapped_fraction,
             self.ip_trapped_fraction,
@@ -151,6 +243,9 @@ impl PhaseResult {
             f.sandbox_dimension.as_ref().map_or(f64::NAN, |d| d.dimension),
             f.invaded_fraction,
             f.front_roughness,
+            self.prestrain,
+            self.fracture_share,
+            self.open_springs,
             self.seconds
         );
         row
@@ -249,6 +344,27 @@ mod tests {
         all.sort_unstable();
         assert_eq!(sharded, all);
         assert!(run_phase_diagram(13, &points, 2, 2).is_err());
+    }
+
+    #[test]
+    fn a_deformable_point_gets_its_prestrain_from_eq46_and_writes_the_fr_columns() {
+        // N_f = 0.05 at λ = 0.3, a = 0.1 µm, E* = 1 GPa: ε0 = (0.07/(0.3·1e-7·1e9·0.05))².
+        let points = fracture_grid(&[10.0], &[0.05], 0.3, 1, 3);
+        let r = run_phase_point(17, points[0]).unwrap();
+        let expected = (0.07f64 / (0.3 * 1e-7 * PHASE_DIAGRAM_MODULUS * 0.05)).powi(2);
+        assert!((r.prestrain / expected - 1.0).abs() < 1e-12, "{}", r.prestrain);
+        assert!(r.open_springs > 0 && r.fracture_share > 0.0);
+        let row = r.csv_row(0);
+        assert_eq!(row.split(',').count(), PHASE_CSV_HEADER.split(',').count());
+        assert!(row.starts_with("0,0.3,10.0,") && row.contains(",0.05,"), "{row}");
+        // A rigid point: no prestrain, no FR share.
+        let rigid = run_phase_point(17, phase_grid(&[10.0], &[0.3], 1, 3)[0]).unwrap();
+        assert!(rigid.prestrain.is_nan() && rigid.fracture_share == 0.0);
+        assert_ne!(rigid.regime, Regime::Fracturing);
+        // N_f so small that ε0 ≥ 1 is an error naming the prestrain.
+        let stiff = fracture_grid(&[10.0], &[1e-4], 0.3, 1, 3);
+        let e = run_phase_point(17, stiff[0]).unwrap_err().to_string();
+        assert!(e.contains("prestrain"), "{e}");
     }
 
     /// Drops a row's last column (the wall time, the one column a rerun changes).

@@ -225,10 +225,11 @@ pub(crate) fn timescales(mode: Mode) -> Result<Outcome, String> {
 /// (`classify_deformable`: FR when at least half the invasions went through throats the grains
 /// opened by more than the disorder λ, L705).
 pub(crate) fn fig97_fracture(mode: Mode) -> Result<Outcome, String> {
-    let results: Vec<(f64, Dissociation, f64, f64)> = [1.0, 10.0]
+    let results: Vec<(f64, Dissociation, f64, f64, f64)> = [1.0, 10.0]
         .par_iter()
         .map(|&beta| {
             let scene = sized(DissociationScene::fig97(beta), mode);
+            let n_f = scene.fracturing_number().map_err(|e| e.to_string())?.unwrap_or(f64::NAN);
             let (network, _) = scene.build().map_err(|e| e.to_string())?;
             let (d, seconds) = run(&scene)?;
             let share = fracture_share(
@@ -237,16 +238,16 @@ pub(crate) fn fig97_fracture(mode: Mode) -> Result<Outcome, String> {
                 scene.lattice.disorder,
             )
             .map_err(|e| e.to_string())?;
-            Ok((beta, d, share, seconds))
+            Ok((beta, d, share, seconds, n_f))
         })
         .collect::<Result<_, String>>()?;
     let fractured = |share: f64| share >= FR_SHARE;
     let wrong = usize::from(fractured(results[0].2)) + usize::from(!fractured(results[1].2));
     let rows: Vec<String> = results
         .iter()
-        .map(|(beta, d, share, seconds)| {
+        .map(|(beta, d, share, seconds, n_f)| {
             format!(
-                "β = {beta}: {:.3} of {} invasions through throats opened by > λ ({}), {} \
+                "β = {beta} (N_f = {n_f:.3}): {:.3} of {} invasions through throats opened by > λ ({}), {} \
                  springs open, p_ex {:.4} MPa, {seconds:.1} s",
                 share,
                 d.events.len(),
