@@ -17,7 +17,9 @@ use std::f64::consts::FRAC_1_SQRT_2;
 
 /// L606: the default regularising cohesion κ, as a fraction of the initial Hertz stiffness [-].
 pub const DEFAULT_COHESION: f64 = 1e-6;
-/// Newton's method stops at ‖R‖∞ ≤ this × f(h0), the prestress force of a spring [-].
+/// Newton's method stops at ‖R‖∞ ≤ this × S, the force level of the problem: S = max(f(h0),
+/// the largest single pressure push |Δp|a²/√2, the largest contact force |f(h)| at the state
+/// tested). R's rounding is relative to S, which f(h0) ∝ ε0^{3/2} alone can fall far below [-].
 pub const MECHANICS_TOLERANCE: f64 = 1e-10;
 /// Newton iterations allowed per solve unless [`LatticeMechanics::set_max_iterations`] is used.
 pub const MECHANICS_MAX_ITERATIONS: usize = 50;
@@ -54,9 +56,10 @@ pub struct MechanicsParameters {
 pub struct MechanicsSolve {
     /// Newton iterations (numeric factorisations) [-].
     pub iterations: usize,
-    /// ‖Kδ − R‖₂/‖R‖₂ of the last linear solve (0 without one) [-].
+    /// ‖Kδ − b‖₂/‖b‖₂ of the last linear solve Kδ = b (0 without one) [-].
     pub linear_residual: f64,
-    /// ‖R‖∞/f(h0) at the balanced state [-].
+    /// ‖R‖∞/S at the balanced state, S the force level of [`MECHANICS_TOLERANCE`] (the same
+    /// scale as the test) [-].
     pub balance_residual: f64,
     /// Springs that opened (h ≤ 0) in this solve [-].
     pub newly_opened: usize,
@@ -79,6 +82,40 @@ impl ContactLaw {
     }
     fn stiffness(self, h: f64) -> f64 {
         1.5 * self.hertz * h.max(0.0).sqrt() + self.cohesive
+    }
+    /// The point of the law at `force`: h = f⁻¹(force) and the tangent f'(h). For f > 0,
+    /// x = √h solves φ(x) = c x³ + κK0 x² − f = 0, φ convex and increasing: Newton's method
+    /// from above the root falls monotonically to it and stops when it no longer falls (at the
+    /// last float); from below, one step lands above it. It starts at `above` when that is a
+    /// contraction (a Newton step's h, at most one or two steps from the root), else at
+    /// min((f/c)^{1/3}, (f/κK0)^{1/2}), which is above.
+    fn on_law(self, force: f64, above: f64) -> (f64, f64) {
+        let (c, k) = (self.hertz, self.cohesive);
+        if force <= 0.0 {
+            return (force / k, k);
+        }
+        if force.is_nan() || force == f64::INFINITY {
+            return (f64::NAN, f64::NAN);
+        }
+        let phi = |x: f64| ((c * x + k) * x * x - force, (3.0 * c * x + 2.0 * k) * x);
+        let mut x = if above > 0.0 && above < f64::INFINITY {
+            above.sqrt()
+        } else {
+            (force / c).cbrt().min((force / k).sqrt())
+        };
+        let (mut value, mut slope) = phi(x);
+        if value < 0.0 {
+            x -= value / slope;
+            (value, slope) = phi(x);
+        }
+        loop {
+            let next = x - value / slope;
+            if value <= 0.0 || next >= x || next <= 0.0 {
+                return (x * x, 1.5 * c * x + k);
+            }
+            x = next;
+            (value, slope) = phi(x);
+        }
     }
 }
 
@@ -104,6 +141,11 @@ fn dof(l: usize, platens: bool, axis: usize, i: usize, j: usize) -> u32 {
 
 fn at(u: &[f64], d: u32) -> f64 {
     if d == WALL { 0.0 } else { u[d as usize] }
+}
+
+/// max(m, |v|), NaN if v is NaN (so that a NaN residual is never taken for a small one).
+fn max_abs(m: f64, v: f64) -> f64 {
+    if v.abs() > m || v.is_nan() { v.abs() } else { m }
 }
 
 fn dot(x: &[f64], y: &[f64]) -> f64 {
@@ -282,8 +324,14 @@ impl LatticeMechanics {
 
     /// Balances the lattice under `excess_pressure` Δp = p − p0 per pore (finite, one per
     /// pore) [Pa], from the current state, by Newton's method on R(u) = F_platen + F_p + Σ f_c
-    /// = 0 to [`MECHANICS_TOLERANCE`]. One iteration from h(t) is the report's f_c ← f_c + KΔh
-    /// (L602). On an error the state is unchanged.
+    /// = 0 to [`MECHANICS_TOLERANCE`] (relative to the force level S). The first iteration
+    /// from h(t) is the report's f_c ← f_c + KΔh (L602). Each later one linearises every
+    /// spring at the force the last step predicted for it, f + KΔh, put back on the law at
+    /// h = f⁻¹(f + KΔh), not at the spring's new h (Newton's method on the balance and the
+    /// law h = f⁻¹(f) together): an open spring's law is then linear and the step of a segment
+    /// held only by the cohesion is not 1/κ too long. No line search is needed: every chain
+    /// of springs converges monotonically (`docs/pore-network.md`, "Deformable lattice").
+    /// On an error the state is unchanged.
     pub fn solve(&mut self, step: usize, excess_pressure: &[f64]) -> Result<MechanicsSolve, Error> {
         let (l, n) = (self.size, self.displacement.len());
         if excess_pressure.len() != l * l {
@@ -306,23 +354,38 @@ impl LatticeMechanics {
                 }
             }
         }
-        let scale = self.law.force(self.h0);
+        // The force level of the problem: the largest of f(h0), of a single push and of the
+        // contact forces at the state tested. The balance test is relative to it.
+        let largest_push = excess_pressure.iter().fold(0.0, |m: f64, p| m.max(p.abs())) * component;
+        let floor = self.law.force(self.h0).max(largest_push);
+        let (law, springs) = (self.law, self.ends.len());
         let mut u = self.displacement.clone();
-        let (mut r, mut delta, mut kd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let mut norm = self.residual(&u, &forces, &mut r) / scale;
+        // Each spring's point on its law, (η, f(η)), and the tangent f'(η) there: at the start
+        // η = h(u); after a Newton step, the step's linear force and η = f⁻¹ of it.
+        let mut eta: Vec<f64> = self.ends.iter().map(|&e| self.spring(&u, e)).collect();
+        let mut force: Vec<f64> = eta.iter().map(|&h| law.force(h)).collect();
+        let mut tangent: Vec<f64> = eta.iter().map(|&h| law.stiffness(h)).collect();
+        // R(u) and the step's right-hand side R_f + Bᵀ k (h(u) − η), R_f with the forces f
+        // (the same at the start).
+        let (mut r, mut rhs) = (vec![0.0; n], vec![0.0; n]);
+        let (mut norm, largest) = self.load(&forces, |t| force[t], &mut r);
+        rhs.copy_from_slice(&r);
+        let mut scale = floor.max(largest);
+        norm /= scale;
+        let (mut delta, mut kd) = (vec![0.0; n], vec![0.0; n]);
         let (mut iterations, mut linear_residual) = (0, 0.0);
         while norm.is_nan() || norm > MECHANICS_TOLERANCE {
             if iterations == self.max_iterations || !norm.is_finite() {
                 return Err(Error::LinearSolve {
                     step,
                     reason: format!(
-                        "Newton's method: balance residual {norm:e} of f(h0) after {iterations} \
-                         iterations (tolerance {MECHANICS_TOLERANCE:e})"
+                        "Newton's method: balance residual {norm:e} of the force scale {scale:e} \
+                         N after {iterations} iterations (tolerance {MECHANICS_TOLERANCE:e})"
                     ),
                 });
             }
-            self.assemble(&u);
-            delta.copy_from_slice(&r);
+            self.assemble_tangents(&tangent);
+            delta.copy_from_slice(&rhs);
             let matrix = SparseColMatRef::new(
                 SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx),
                 &self.values,
@@ -345,9 +408,33 @@ impl LatticeMechanics {
                     MemStack::new(&mut self.work),
                 );
             self.multiply(&delta, &mut kd);
-            kd.iter_mut().zip(&r).for_each(|(k, r)| *k -= r);
-            linear_residual = dot(&kd, &kd).sqrt() / dot(&r, &r).sqrt();
-            norm = self.line_search(&mut u, &forces, &delta, &mut r) / scale;
+            kd.iter_mut().zip(&rhs).for_each(|(k, r)| *k -= r);
+            linear_residual = dot(&kd, &kd).sqrt() / dot(&rhs, &rhs).sqrt();
+            u.iter_mut().zip(&delta).for_each(|(u, d)| *u += d);
+            // Each spring back on its law at the step's force k(h − η) + f, not at its h; in
+            // the same pass R(u) and the next right-hand side.
+            r.copy_from_slice(&forces);
+            rhs.copy_from_slice(&forces);
+            let mut largest = 0.0f64;
+            for t in 0..springs {
+                let [lower, upper] = self.ends[t];
+                let h = self.spring(&u, [lower, upper]);
+                let f = law.force(h);
+                largest = max_abs(largest, f);
+                force[t] += tangent[t] * (h - eta[t]);
+                (eta[t], tangent[t]) = law.on_law(force[t], h);
+                let predicted = force[t] + tangent[t] * (h - eta[t]);
+                if lower != WALL {
+                    r[lower as usize] -= f;
+                    rhs[lower as usize] -= predicted;
+                }
+                if upper != WALL {
+                    r[upper as usize] += f;
+                    rhs[upper as usize] += predicted;
+                }
+            }
+            scale = floor.max(largest);
+            norm = r.iter().fold(0.0, |m, &v| max_abs(m, v)) / scale;
             iterations += 1;
         }
         let (contraction, aperture) = self
@@ -373,9 +460,22 @@ impl LatticeMechanics {
 
     /// R(u) = `forces` + Σ contact forces per unknown into `r`; returns ‖R‖∞ [N].
     fn residual(&self, u: &[f64], forces: &[f64], r: &mut [f64]) -> f64 {
+        self.load(forces, |t| self.law.force(self.spring(u, self.ends[t])), r).0
+    }
+
+    /// `forces` + Σ (`spring_force`(t) per spring t) per unknown into `r`; returns ‖r‖∞ and
+    /// the largest |spring force| [N].
+    fn load(
+        &self,
+        forces: &[f64],
+        spring_force: impl Fn(usize) -> f64,
+        r: &mut [f64],
+    ) -> (f64, f64) {
         r.copy_from_slice(forces);
-        for &[lower, upper] in &self.ends {
-            let f = self.law.force(self.spring(u, [lower, upper]));
+        let mut largest = 0.0f64;
+        for (t, &[lower, upper]) in self.ends.iter().enumerate() {
+            let f = spring_force(t);
+            largest = max_abs(largest, f);
             if lower != WALL {
                 r[lower as usize] -= f;
             }
@@ -383,14 +483,21 @@ impl LatticeMechanics {
                 r[upper as usize] += f;
             }
         }
-        r.iter().fold(0.0, |m, v| if v.abs() > m || v.is_nan() { v.abs() } else { m })
+        (r.iter().fold(0.0, |m, &v| max_abs(m, v)), largest)
     }
 
     /// The tangent stiffness K = −∂R/∂u at `u` into `values`.
+    #[cfg(test)]
     fn assemble(&mut self, u: &[f64]) {
+        let k: Vec<f64> =
+            self.ends.iter().map(|&e| self.law.stiffness(self.spring(u, e))).collect();
+        self.assemble_tangents(&k);
+    }
+
+    /// The stiffness matrix of the spring stiffnesses `tangent` into `values`.
+    fn assemble_tangents(&mut self, tangent: &[f64]) {
         self.values.fill(0.0);
-        for (&ends, slots) in self.ends.iter().zip(&self.slots) {
-            let k = self.law.stiffness(self.spring(u, ends));
+        for (&k, slots) in tangent.iter().zip(&self.slots) {
             for (&s, k) in slots.iter().zip([k, k, -k]) {
                 if s != WALL {
                     self.values[s as usize] += k;
@@ -411,41 +518,6 @@ impl LatticeMechanics {
                 }
             }
         }
-    }
-
-    /// Moves `u` along the Newton direction δ and updates its residual `r`; returns ‖R‖∞. The
-    /// energy Π = Σ∫f dh − (fixed forces)·u is strictly convex with −∇Π = R, so g(α) =
-    /// δ·R(u + αδ) falls monotonically. The full step is kept when it does not pass the
-    /// minimum along δ (g(1) ≥ 0) or halves ‖R‖∞; else bisection finds α with |g| ≤ g(0)/10
-    /// (a spring that opens or closes changes its stiffness ~1/κ-fold within one step).
-    fn line_search(
-        &self,
-        u: &mut Vec<f64>,
-        forces: &[f64],
-        delta: &[f64],
-        r: &mut Vec<f64>,
-    ) -> f64 {
-        let (g0, norm0) = (dot(delta, r), r.iter().fold(0.0, |m: f64, v| m.max(v.abs())));
-        let (mut trial, mut r_trial) = (u.clone(), r.clone());
-        let (mut low, mut high, mut alpha) = (0.0, 1.0, 1.0);
-        let norm = loop {
-            trial.iter_mut().zip(u.iter().zip(delta)).for_each(|(t, (u, d))| *t = u + alpha * d);
-            let norm = self.residual(&trial, forces, &mut r_trial);
-            let g = dot(delta, &r_trial);
-            let full = alpha == 1.0 && (g >= 0.0 || norm <= 0.5 * norm0);
-            if full || g.abs() <= 0.1 * g0 || g0.is_nan() || g0 <= 0.0 || high - low < 1e-15 {
-                break norm;
-            }
-            if g > 0.0 {
-                low = alpha
-            } else {
-                high = alpha
-            }
-            alpha = 0.5 * (low + high);
-        };
-        std::mem::swap(u, &mut trial);
-        std::mem::swap(r, &mut r_trial);
-        norm
     }
 
     /// The contraction and aperture of every spring at `u`, or the first throat whose aperture
@@ -812,6 +884,220 @@ mod tests {
         assert_eq!(copy.solve(10, &p).unwrap().iterations, 0);
         assert!(copy.restore(&[0.0; 3]).is_err());
         assert!(copy.restore(&vec![f64::NAN; mech.state().len()]).is_err());
+    }
+
+    /// The fracturing runs' lattice (E* = 1 GPa, λ = 0.3, a = 0.1 µm) in a rigid box.
+    fn fracturing(l: usize, prestrain: f64) -> LatticeMechanics {
+        let lattice = SquareLattice::report(l, 0.3, Injection::Centre);
+        let params = MechanicsParameters {
+            constrained_modulus: 1e9,
+            prestrain,
+            cohesion: DEFAULT_COHESION,
+            confinement: Confinement::RigidBox,
+        };
+        LatticeMechanics::new(&lattice, &lattice.build(1).unwrap(), params).unwrap()
+    }
+
+    /// The balance of every interior grain of a rigid box recomputed from the grain
+    /// displacements alone (not the solver's unknowns or springs): f(h), h = h0 − (u_right −
+    /// u_left) or h0 − (u_top − u_bottom), and the four pores' 45° pushes. Returns max |R| and
+    /// the force scale max(f(h0), largest push, largest |f|) [N]; checks on the way that
+    /// `contraction()` is these h.
+    fn independent_balance(mech: &LatticeMechanics, dp: &[f64]) -> (f64, f64) {
+        let (l, h0, law) = (mech.size, mech.h0, mech.law);
+        let u = mech.displacement();
+        let g = |i: usize, j: usize| u[j * (l + 1) + i];
+        let push = mech.pore_size * mech.pore_size / SQRT_2;
+        let hx = |i: usize, j: usize| h0 - (g(i + 1, j)[0] - g(i, j)[0]);
+        let hy = |i: usize, j: usize| h0 - (g(i, j + 1)[1] - g(i, j)[1]);
+        let mut scale = law.force(h0).max(dp.iter().fold(0.0, |m: f64, p| m.max(p.abs())) * push);
+        for (a, b) in (0..l).flat_map(|a| (1..l).map(move |b| (a, b))) {
+            assert_eq!(mech.contraction()[horizontal(l, a, b)].to_bits(), hx(a, b).to_bits());
+            assert_eq!(mech.contraction()[vertical(l, b, a)].to_bits(), hy(b, a).to_bits());
+            scale = scale.max(law.force(hx(a, b)).abs()).max(law.force(hy(b, a)).abs());
+        }
+        let mut worst = 0.0f64;
+        for (i, j) in (1..l).flat_map(|j| (1..l).map(move |i| (i, j))) {
+            let mut r = [
+                law.force(hx(i - 1, j)) - law.force(hx(i, j)),
+                law.force(hy(i, j - 1)) - law.force(hy(i, j)),
+            ];
+            for (pi, pj) in [(i - 1, j - 1), (i, j - 1), (i - 1, j), (i, j)] {
+                let p = dp[pj * l + pi] * push;
+                r[0] += if pi + 1 == i { p } else { -p };
+                r[1] += if pj + 1 == j { p } else { -p };
+            }
+            worst = worst.max(r[0].abs()).max(r[1].abs());
+        }
+        (worst, scale)
+    }
+
+    /// How far the balance of `mech` under `dp` is from the one a fresh lattice reaches from
+    /// rest: the largest spring-force difference relative to `scale` and contraction
+    /// difference relative to a.
+    fn from_rest(mech: &LatticeMechanics, prestrain: f64, dp: &[f64], scale: f64) -> (f64, f64) {
+        let mut fresh = fracturing(mech.size, prestrain);
+        fresh.solve(0, dp).unwrap();
+        let force = |m: &LatticeMechanics| {
+            m.contraction().iter().map(|&h| m.law.force(h)).collect::<Vec<_>>()
+        };
+        let df = max_error(&force(mech), &force(&fresh), scale);
+        (df, max_error(mech.contraction(), fresh.contraction(), mech.pore_size))
+    }
+
+    /// Pore pressures of a drainage in progress: the gas pores at `p_gas`, the water around
+    /// them in a halo decaying over three pores from 0.4 `p_gas` (Fig 89b's shape).
+    fn drainage_field(l: usize, gas: &[bool], p_gas: f64) -> Vec<f64> {
+        let distance = |k: usize| {
+            let (i, j) = ((k % l) as f64, (k / l) as f64);
+            let to = |g: usize| ((g % l) as f64 - i).abs() + ((g / l) as f64 - j).abs();
+            (0..l * l).filter(|&g| gas[g]).map(to).fold(f64::INFINITY, f64::min)
+        };
+        (0..l * l)
+            .map(|k| if gas[k] { p_gas } else { 0.4 * p_gas * (-(distance(k) - 1.0) / 3.0).exp() })
+            .collect()
+    }
+
+    /// Gas pores about the centre: a cross of arms 4 (`shape` 0), a 5×5 block (1), a plus (2).
+    fn cluster(l: usize, shape: usize) -> Vec<bool> {
+        let c = l / 2;
+        let near = |k: usize| ((k % l).abs_diff(c), (k / l).abs_diff(c));
+        let inside = |(di, dj): (usize, usize)| match shape {
+            0 => di.min(dj) == 0 && di.max(dj) <= 4,
+            1 => di.max(dj) <= 2,
+            _ => di + dj <= 1,
+        };
+        (0..l * l).map(|k| inside(near(k))).collect()
+    }
+
+    #[test]
+    fn a_gas_cross_at_tiny_prestrain_opens_its_rim_and_balances_to_the_force_level() {
+        // ε0 = 5e-6: f(h0) = 3.0e-13 N against pushes of 5 MPa·a²/√2 = 3.5e-8 N. A test of
+        // ‖R‖∞ against 1e-10 f(h0) asked for 1e-23 N, below the rounding of the forces (the
+        // solver stopped after 50 iterations); the springs around the cross open and the
+        // segments between them float on the cohesion κK0 = 4.5e-7 N/m, where Newton's
+        // displacement step (1/κ too long) stalled its line search.
+        let l = 15;
+        let mut mech = fracturing(l, 5e-6);
+        let dp = drainage_field(l, &cluster(l, 0), 5e6);
+        let solve = mech.solve(0, &dp).unwrap();
+        let (worst, scale) = independent_balance(&mech, &dp);
+        assert!(worst <= MECHANICS_TOLERANCE * scale, "{worst:e} of {scale:e} N");
+        assert!(scale >= 1e5 * mech.law.force(mech.h0), "{scale:e}");
+        assert!(solve.open >= 20 && solve.iterations <= 10, "{solve:?}");
+        assert!(solve.balance_residual <= MECHANICS_TOLERANCE && solve.linear_residual < 1e-10);
+        // The solver's own test agrees: restored, the state needs no iteration.
+        let mut copy = fracturing(l, 5e-6);
+        copy.restore(mech.state()).unwrap();
+        assert_eq!(copy.solve(1, &dp).unwrap().iterations, 0);
+    }
+
+    #[test]
+    fn a_growing_gas_cluster_balances_at_every_prestrain_of_the_fracturing_runs() {
+        // The regime of drain_deforming at Ca* = 10, E* = 1 GPa on 15²: the gas grows pore by
+        // pore from the centre into a branched finger, from the start-up pressure 66 MPa down
+        // to 2–5 MPa, with a water halo; each balance starts from the last, as in the run.
+        let l = 15;
+        let c = l / 2;
+        let path = [
+            (0, 0),
+            (1, 0),
+            (2, 0),
+            (2, 1),
+            (2, 2),
+            (3, 0),
+            (4, 0),
+            (2, -1),
+            (-1, 0),
+            (-2, 0),
+            (-2, -1),
+            (4, 1),
+            (5, 1),
+            (-2, -2),
+            (2, 3),
+            (-3, 0),
+            (5, 2),
+            (0, 1),
+            (6, 1),
+        ];
+        let pressure =
+            |k: usize| if k == 0 { 66e6 } else { 2e6 + 3e6 * (0.7 * k as f64).cos().abs() };
+        for prestrain in [5e-3, 5e-4, 5e-5, 5e-6] {
+            let mut mech = fracturing(l, prestrain);
+            let mut gas = vec![false; l * l];
+            let (mut iterations, mut dp) = (vec![], vec![]);
+            for (k, &(di, dj)) in path.iter().enumerate() {
+                gas[(c as i32 + dj) as usize * l + (c as i32 + di) as usize] = true;
+                dp = drainage_field(l, &gas, pressure(k));
+                let solve = mech.solve(k, &dp).unwrap_or_else(|e| panic!("ε0 = {prestrain}: {e}"));
+                let (worst, scale) = independent_balance(&mech, &dp);
+                assert!(
+                    worst <= MECHANICS_TOLERANCE * scale,
+                    "ε0 = {prestrain}, step {k}: {worst:e}"
+                );
+                assert!(solve.linear_residual < 1e-10, "ε0 = {prestrain}, step {k}: {solve:?}");
+                iterations.push(solve.iterations);
+            }
+            assert!(
+                iterations.iter().all(|&n| n <= 10) && mech.open_count() >= 20,
+                "ε0 = {prestrain}: {iterations:?}"
+            );
+            // The balance is unique: from rest, the same spring forces.
+            let (df, dh) = from_rest(&mech, prestrain, &dp, independent_balance(&mech, &dp).1);
+            assert!(df <= 1e-9 && dh <= 1e-9, "ε0 = {prestrain}: {df:e} {dh:e}");
+        }
+    }
+
+    #[test]
+    fn newton_closes_a_lattice_of_floating_segments_in_a_few_iterations() {
+        // Restored states with about half of the 420 springs open, so that most chain
+        // segments float between open springs on the cohesion alone, balanced under a gas
+        // cluster's field (ε0 = 5e-4: the tolerance is not the issue here). Newton's
+        // displacement step moved each floating segment by its load/κK0 and the line search
+        // on that one direction then closed a few springs per iteration: 31–62 iterations.
+        let l = 15;
+        for (amplitude, shape) in [0.1, 0.3].into_iter().flat_map(|a| (0..3).map(move |s| (a, s))) {
+            let mut mech = fracturing(l, 5e-4);
+            let u: Vec<f64> = (0..mech.state().len())
+                .map(|k| amplitude * mech.pore_size * (1.7 * k as f64).sin())
+                .collect();
+            mech.restore(&u).unwrap();
+            assert!(mech.open_count() >= 200);
+            let dp = drainage_field(l, &cluster(l, shape), 5e6);
+            let solve = mech.solve(0, &dp).unwrap();
+            let (worst, scale) = independent_balance(&mech, &dp);
+            let case = format!("amplitude {amplitude} a, shape {shape}: {solve:?}");
+            assert!(worst <= MECHANICS_TOLERANCE * scale && solve.iterations <= 10, "{case}");
+            assert!(solve.open >= 16 && solve.linear_residual < 1e-10, "{case}");
+            // The same balance as from rest (it is unique).
+            let (df, dh) = from_rest(&mech, 5e-4, &dp, scale);
+            assert!(df <= 1e-9 && dh <= 1e-9, "{case}: {df:e} {dh:e}");
+        }
+    }
+
+    #[test]
+    fn the_law_is_inverted_to_rounding() {
+        // on_law(f, above) = (f⁻¹(f), f'(f⁻¹(f))) from any start, over forces
+        // from −1e3 f(h0) (tension, 6.7e8 h0 open) to 1e12 f(h0) (h = 1e8 h0).
+        let mech = fracturing(5, 5e-4);
+        let (law, f0, h0) = (mech.law, mech.law.force(mech.h0), mech.h0);
+        for f in
+            [-1e3, -1.0, -1e-9, 0.0, 1e-12, 1e-6, 1e-3, 0.5, 1.0, 7.0, 1e4, 1e12].map(|x| x * f0)
+        {
+            let exact = bisect(|h| law.force(h) - f, (-1e12 * h0, 1e9 * h0));
+            for above in [0.0, 0.5 * exact, exact * (1.0 + 1e-12), 2.0 * exact, 1e3 * exact + h0] {
+                let (h, k) = law.on_law(f, if f > 0.0 { above } else { 0.0 });
+                let error = (law.force(h) - f).abs() / f.abs().max(1e-300);
+                assert!(
+                    error <= 4.0 * f64::EPSILON
+                        && (h - exact).abs() <= 4e-16 * exact.abs().max(1e-30 * h0),
+                    "{f:e} {above:e}: {h:e} {exact:e}"
+                );
+                assert!((k - law.stiffness(h)).abs() <= 1e-15 * k, "{f:e}");
+            }
+        }
+        assert!(law.on_law(f64::NAN, h0).0.is_nan() && law.on_law(f64::INFINITY, h0).0.is_nan());
+        assert_eq!(law.on_law(f0, f64::INFINITY), law.on_law(f0, 0.0));
     }
 
     fn real() -> impl Strategy<Value = f64> {

@@ -57,6 +57,7 @@ mod union_find;
 mod verify_cases;
 mod verify_dissociation;
 mod verify_drainage;
+mod verify_fracturing;
 mod viscous_drainage;
 
 pub use deformable_lattice::{

@@ -52,6 +52,13 @@ pub fn verification_cases() -> Vec<Case> {
             in_quick: true,
             run: crate::verify_drainage::phase_transition,
         },
+        // Fails today (CHANGELOG, docs/pore-network.md): full mode only until it passes.
+        Case {
+            name: "pore-network/fracturing-transition",
+            spec_id: "V9",
+            in_quick: false,
+            run: crate::verify_fracturing::fracturing_transition,
+        },
         Case {
             name: "pore-network/flow-permeability",
             spec_id: "NET-5",

@@ -265,7 +265,8 @@ pub struct Drainage {
     pub solver_iterations: usize,
     /// Balances of the deformable lattice ([`drain_deforming`]; 0 on a rigid network).
     pub mechanics_solves: usize,
-    /// The largest force-balance residual ‖R‖∞/f(h0) of those balances [-].
+    /// The largest force-balance residual ‖R‖∞/S of those balances, S the force scale of
+    /// `MechanicsSolve::balance_residual` [-].
     pub mechanics_residual: f64,
 }
 
