@@ -14,13 +14,9 @@ use pore_network::{
     Confinement, DEFAULT_COHESION, DrainageControls, DrainageHooks, DrainageParameters, Injection,
     LatticeMechanics, MechanicsParameters, PressureScheme, SquareLattice, drain, drain_deforming,
 };
+use seep_core::verification::median;
 use std::process::ExitCode;
 use std::time::Instant;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
 
 fn run(args: &[String]) -> Result<String, String> {
     let (mut sizes, mut invasions, mut repeats) = (vec![100usize, 200, 400], 100usize, 3usize);

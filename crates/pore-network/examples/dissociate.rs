@@ -20,17 +20,10 @@ use pore_network::{
     write_atomically,
 };
 use seep_core::eos::IdealGas;
+use seep_core::verification::median;
 use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::time::Instant;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
 
 fn run(args: &[String]) -> Result<String, String> {
     let (mut preset, mut beta, mut size, mut duration) = ("fig95".to_string(), 1.0, None, 100.0);

@@ -5,11 +5,10 @@
 //! Throat apertures follow the springs' contraction. Model and verification:
 //! `docs/pore-network.md`, "Deformable lattice".
 
+use crate::implicit_pressure::symbolic_cholesky;
 use crate::{Error, Network, SquareLattice};
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::cholesky::{
-    SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
-};
+use faer::sparse::linalg::cholesky::{SymbolicCholesky, SymmetricOrdering};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use seep_core::{Allowed, require};
@@ -274,21 +273,8 @@ impl LatticeMechanics {
             column_row => entries.binary_search(&column_row).unwrap() as u32,
         };
         let slots = ends.iter().map(|&[a, b]| [slot(a, a), slot(b, b), slot(a, b)]).collect();
-        let fail =
-            |e: &dyn std::fmt::Debug| Error::LinearSolve { step: 0, reason: format!("{e:?}") };
-        let symbolic = factorize_symbolic_cholesky(
-            SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx),
-            Side::Upper,
-            SymmetricOrdering::Identity,
-            Default::default(),
-        )
-        .map_err(|e| fail(&e))?;
-        let work = MemBuffer::try_new(
-            symbolic
-                .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
-                .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
-        )
-        .map_err(|e| fail(&e))?;
+        let (symbolic, work) =
+            symbolic_cholesky(n, &col_ptr, &row_idx, Side::Upper, SymmetricOrdering::Identity)?;
         let mut mech = LatticeMechanics {
             size: l,
             pore_size: a,

@@ -790,13 +790,13 @@ pub fn dissociate_deforming(
         }
         // 9. The grains balanced against the pore pressures; the apertures follow.
         if let Some(mechanics) = mechanics.as_deref_mut() {
+            // Each cluster's pressure once (merged clusters live on at one of the step's roots;
+            // the other keeps no moles).
+            for &r in roots.iter().filter(|&&r| clusters.moles[r] > 0.0) {
+                p_gas[r] = eos.pressure(temperature, clusters.volume[r] / clusters.moles[r])?;
+            }
             for i in 0..n {
-                excess_now[i] = if gas[i] {
-                    let r = clusters.sets.find(i);
-                    eos.pressure(temperature, clusters.volume[r] / clusters.moles[r])? - p0
-                } else {
-                    u[i]
-                };
+                excess_now[i] = if gas[i] { p_gas[clusters.sets.find(i)] - p0 } else { u[i] };
             }
             let moved = excess_now
                 .iter()

@@ -45,6 +45,33 @@ pub(crate) struct ImplicitPressure {
     pub(crate) reuse_iterations: usize,
 }
 
+/// The symbolic Cholesky factorisation of the n×n pattern (`col_ptr`, `row_idx`; the `side`
+/// triangle stored) and a work buffer for its numeric factorisations and one-column solves on
+/// one thread.
+pub(crate) fn symbolic_cholesky(
+    n: usize,
+    col_ptr: &[usize],
+    row_idx: &[usize],
+    side: Side,
+    ordering: SymmetricOrdering<'_, usize>,
+) -> Result<(SymbolicCholesky<usize>, MemBuffer), Error> {
+    let fail = |e: &dyn std::fmt::Debug| Error::LinearSolve { step: 0, reason: format!("{e:?}") };
+    let symbolic = factorize_symbolic_cholesky(
+        SymbolicSparseColMatRef::new_checked(n, n, col_ptr, None, row_idx),
+        side,
+        ordering,
+        Default::default(),
+    )
+    .map_err(|e| fail(&e))?;
+    let work = MemBuffer::try_new(
+        symbolic
+            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
+            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
+    )
+    .map_err(|e| fail(&e))?;
+    Ok((symbolic, work))
+}
+
 /// [`ImplicitPressure::resolve`] gives up (the caller factorises) after this many iterations.
 const MAX_REUSE_ITERATIONS: usize = 12;
 
@@ -74,21 +101,8 @@ impl ImplicitPressure {
             entry_start.push(entry_throats.len());
             col_ptr.push(row_idx.len());
         }
-        let fail =
-            |e: &dyn std::fmt::Debug| Error::LinearSolve { step: 0, reason: format!("{e:?}") };
-        let symbolic = factorize_symbolic_cholesky(
-            SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx),
-            Side::Lower,
-            SymmetricOrdering::Amd,
-            Default::default(),
-        )
-        .map_err(|e| fail(&e))?;
-        let work = MemBuffer::try_new(
-            symbolic
-                .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
-                .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
-        )
-        .map_err(|e| fail(&e))?;
+        let (symbolic, work) =
+            symbolic_cholesky(n, &col_ptr, &row_idx, Side::Lower, SymmetricOrdering::Amd)?;
         let values = vec![0.0; row_idx.len()];
         let factor = vec![0.0; symbolic.len_val()];
         Ok(ImplicitPressure {

@@ -9,7 +9,7 @@ use crate::{
 use hydrate_kinetics::{KimBishnoi, Kwon2006};
 use rayon::prelude::*;
 use seep_core::eos::IdealGas;
-use seep_core::verification::{Chart, ChartKind, Mode, Outcome, Series};
+use seep_core::verification::{Chart, ChartKind, Mode, Outcome, Series, median};
 use std::sync::OnceLock;
 use std::time::Instant;
 
@@ -54,11 +54,6 @@ fn run(scene: &DissociationScene) -> Result<(Dissociation, f64), String> {
         ));
     }
     Ok((d, seconds))
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() { f64::NAN } else { v[v.len() / 2] }
 }
 
 /// One run of the Fig 96 sweep: β, the scene, the run, its wall time [s].

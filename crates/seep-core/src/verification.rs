@@ -154,15 +154,25 @@ pub fn loglog_slope(points: &[[f64; 2]]) -> Option<f64> {
 
 /// Median wall time [s] of `repeats` calls of `f` (at least one call).
 pub fn median_seconds(repeats: usize, mut f: impl FnMut()) -> f64 {
-    let mut times: Vec<f64> = (0..repeats.max(1))
+    let times: Vec<f64> = (0..repeats.max(1))
         .map(|_| {
             let start = Instant::now();
             f();
             start.elapsed().as_secs_f64()
         })
         .collect();
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
+    median(times)
+}
+
+/// The median of `values` (the upper one of an even count; NaN when empty).
+///
+/// ```
+/// assert_eq!(seep_core::verification::median(vec![3.0, 1.0, 2.0, 9.0]), 3.0);
+/// assert!(seep_core::verification::median(vec![]).is_nan());
+/// ```
+pub fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values.get(values.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
 /// Runs every quick case of `cases` in [`Mode::Quick`] and describes each one that errs or fails;
